@@ -1,0 +1,140 @@
+//! Exact Euclidean distances between points, segments and shapes.
+//!
+//! Distances are unsigned: a point or segment touching or inside a shape is at
+//! distance 0. The planner's certification is built on
+//! [`segment_shape_distance`]; tests check it against an independent
+//! dense-sampling computation.
+
+use super::{Vec2, WorldShape, cross};
+
+/// Distance from `p` to the segment `ab`.
+#[inline]
+pub fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + ab * t - p).norm()
+}
+
+/// True when the closed segments `ab` and `cd` share a point.
+#[inline]
+pub fn segments_intersect(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> bool {
+    let d1 = cross(d - c, a - c);
+    let d2 = cross(d - c, b - c);
+    let d3 = cross(b - a, c - a);
+    let d4 = cross(b - a, d - a);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    // Collinear or touching cases: an end point lies on the other segment.
+    (d1 == 0.0 && point_segment_distance(a, c, d) == 0.0)
+        || (d2 == 0.0 && point_segment_distance(b, c, d) == 0.0)
+        || (d3 == 0.0 && point_segment_distance(c, a, b) == 0.0)
+        || (d4 == 0.0 && point_segment_distance(d, a, b) == 0.0)
+}
+
+/// Distance between the segments `ab` and `cd` (0 when they intersect).
+#[inline]
+pub fn segment_segment_distance(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f64 {
+    if segments_intersect(a, b, c, d) {
+        return 0.0;
+    }
+    point_segment_distance(a, c, d)
+        .min(point_segment_distance(b, c, d))
+        .min(point_segment_distance(c, a, b))
+        .min(point_segment_distance(d, a, b))
+}
+
+/// Distance from `p` to a shape (0 inside).
+pub fn point_shape_distance(p: Vec2, shape: &WorldShape) -> f64 {
+    match shape {
+        WorldShape::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
+        WorldShape::Polygon { vertices, .. } => {
+            if super::shape::point_in_polygon(p, vertices) {
+                return 0.0;
+            }
+            let n = vertices.len();
+            (0..n)
+                .map(|i| point_segment_distance(p, vertices[i], vertices[(i + 1) % n]))
+                .fold(f64::INFINITY, f64::min)
+        }
+    }
+}
+
+/// Distance from the segment `ab` to a shape (0 when it touches or enters it).
+pub fn segment_shape_distance(a: Vec2, b: Vec2, shape: &WorldShape) -> f64 {
+    match shape {
+        WorldShape::Circle { center, radius } => {
+            (point_segment_distance(*center, a, b) - radius).max(0.0)
+        }
+        WorldShape::Polygon { vertices, .. } => {
+            // A segment wholly inside the polygon crosses no edge.
+            if super::shape::point_in_polygon(a, vertices) {
+                return 0.0;
+            }
+            let n = vertices.len();
+            let mut best = f64::INFINITY;
+            for i in 0..n {
+                let d = segment_segment_distance(a, b, vertices[i], vertices[(i + 1) % n]);
+                if d == 0.0 {
+                    return 0.0;
+                }
+                best = best.min(d);
+            }
+            best
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Pose2, Shape};
+
+    #[test]
+    fn segment_distances_cover_crossing_parallel_and_touching() {
+        let o = Vec2::zeros();
+        let x = Vec2::new(1.0, 0.0);
+        assert_eq!(
+            segment_segment_distance(o, x, Vec2::new(0.5, -1.0), Vec2::new(0.5, 1.0)),
+            0.0
+        );
+        assert!(
+            (segment_segment_distance(o, x, Vec2::new(0.0, 2.0), Vec2::new(1.0, 2.0)) - 2.0).abs()
+                < 1e-15
+        );
+        assert_eq!(segment_segment_distance(o, x, x, Vec2::new(2.0, 3.0)), 0.0);
+        assert!(
+            (segment_segment_distance(o, x, Vec2::new(2.0, 0.0), Vec2::new(3.0, 0.0)) - 1.0).abs()
+                < 1e-15
+        );
+    }
+
+    #[test]
+    fn segment_inside_a_polygon_is_at_distance_zero() {
+        let square = Shape::rectangle(4.0, 4.0).placed(&Pose2::new(Vec2::zeros(), 0.0));
+        assert_eq!(
+            segment_shape_distance(Vec2::new(-1.0, 0.0), Vec2::new(1.0, 0.0), &square),
+            0.0
+        );
+        assert!(
+            (segment_shape_distance(Vec2::new(3.0, -5.0), Vec2::new(3.0, 5.0), &square) - 1.0)
+                .abs()
+                < 1e-12
+        );
+    }
+
+    #[test]
+    fn non_convex_l_pocket_is_measured_to_the_inner_corner() {
+        let l = Shape::l_shape(200.0, 80.0).placed(&Pose2::new(Vec2::zeros(), 0.0));
+        // The pocket of the L (upper right) is outside the shape.
+        let p = Vec2::new(50.0, 50.0);
+        assert!((point_shape_distance(p, &l) - 70.0).abs() < 1e-9);
+    }
+}

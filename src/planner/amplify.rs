@@ -1,0 +1,141 @@
+//! Step 5 (Amplify): the feature points of the curve, P_i^0.
+//!
+//! * Each blocking obstacle's passing points are mapped by the homothety about
+//!   its O0 with scale k: K = O0 + k (E - O0). The paper prints Eq. 6 (and
+//!   Eq. 28) as K = k E - O0, a misprint: Eq. 7's segment ratios
+//!   (|P O0| = k |E O0|) define the homothety used here.
+//! * The start and end rays of Eq. 9 / Figure 3: the second point lies on the
+//!   ray from x_start along d_start, the penultimate on the ray from x_end
+//!   against d_end, so the curve leaves and arrives along the given directions
+//!   whatever the order. Where Eq. 9 intersects that ray with the amplified
+//!   boundary, we take the point halfway to the first amplified point's
+//!   projection on the ray: an intersection may not exist (the ray can miss the
+//!   amplified obstacle) and halfway leaves the curve room to turn.
+//! * Multi-obstacle (Section 4): groups are chained in the order of their O0
+//!   along the line. A homothety about O0 also stretches along the line, which
+//!   for an obstacle near x_start (the L at t = 100 s) would throw points
+//!   behind the start; each k is therefore capped so the group stays within the
+//!   room between its neighbours' O0 (never below 1).
+//! * Legs longer than `leg` are subdivided: a B-spline follows a densely and
+//!   evenly spaced polygon closely, so each feature shapes the curve locally
+//!   (with a few widely spaced points a narrow feature such as a star tip is
+//!   averaged away).
+
+use super::features::ObstacleFeatures;
+use crate::geometry::{LineFrame, Vec2};
+
+/// The homothety of Eq. 7 about `center` with scale `k`.
+#[inline]
+pub fn homothety(p: Vec2, center: Vec2, k: f64) -> Vec2 {
+    center + (p - center) * k
+}
+
+/// One blocking obstacle's contribution to the control polygon.
+#[derive(Debug, Clone)]
+pub struct Group {
+    pub obstacle: usize,
+    pub features: ObstacleFeatures,
+    /// The k asked for (state and repairs).
+    pub requested_scale: f64,
+    /// The k used after the room cap.
+    pub scale: f64,
+    /// K: the amplified passing points.
+    pub amplified: Vec<Vec2>,
+}
+
+/// Amplify every group (sorted by O0 along the line) within its room.
+pub fn amplify_groups(line: &LineFrame, groups: &mut [Group], gap: f64) {
+    let centers: Vec<f64> = groups
+        .iter()
+        .map(|g| line.to_line(g.features.center_point).x)
+        .collect();
+    for (i, g) in groups.iter_mut().enumerate() {
+        let o = centers[i];
+        let lo = if i > 0 {
+            (centers[i - 1] + o) / 2.0
+        } else {
+            gap
+        };
+        let hi = if i + 1 < centers.len() {
+            (centers[i + 1] + o) / 2.0
+        } else {
+            line.length - gap
+        };
+        let (umin, umax) = g
+            .features
+            .passing_points
+            .iter()
+            .map(|p| line.to_line(*p).x)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), u| {
+                (a.min(u), b.max(u))
+            });
+        let mut k = g.requested_scale;
+        if umin < o {
+            k = k.min((o - lo) / (o - umin));
+        }
+        if umax > o {
+            k = k.min((hi - o) / (umax - o));
+        }
+        g.scale = k.max(1.0);
+        let c = g.features.center_point;
+        g.amplified = g
+            .features
+            .passing_points
+            .iter()
+            .map(|p| homothety(*p, c, g.scale))
+            .collect();
+    }
+}
+
+/// The control polygon P_1^0 .. P_N^0: x_start, the start-ray point, every
+/// group's K, the end-ray point, x_end; densified to legs of at most `leg` and
+/// to at least `min_points` points.
+pub fn control_polygon(
+    start: Vec2,
+    start_direction: Vec2,
+    end: Vec2,
+    end_direction: Vec2,
+    groups: &[Group],
+    leg: f64,
+    min_points: usize,
+) -> Vec<Vec2> {
+    let inner: Vec<Vec2> = groups
+        .iter()
+        .flat_map(|g| g.amplified.iter().copied())
+        .collect();
+    let length = (end - start).norm();
+    let (a, b) = match (inner.first(), inner.last()) {
+        (Some(first), Some(last)) => (
+            0.5 * (first - start).dot(&start_direction).max(0.0),
+            0.5 * (end - last).dot(&end_direction).max(0.0),
+        ),
+        _ => (length / 3.0, length / 3.0),
+    };
+    // A vanishing first leg would pin the curve's turn onto x_start.
+    let floor = 0.05 * leg.min(length);
+    let mut coarse = Vec::with_capacity(inner.len() + 4);
+    coarse.push(start);
+    coarse.push(start + start_direction * a.max(floor));
+    coarse.extend(inner);
+    coarse.push(end - end_direction * b.max(floor));
+    coarse.push(end);
+
+    let mut out = Vec::with_capacity(coarse.len() * 2);
+    out.push(coarse[0]);
+    for w in coarse.windows(2) {
+        let pieces = ((w[1] - w[0]).norm() / leg).ceil().max(1.0) as usize;
+        for i in 1..=pieces {
+            out.push(w[0] + (w[1] - w[0]) * (i as f64 / pieces as f64));
+        }
+    }
+    while out.len() < min_points {
+        let (i, _) = out
+            .windows(2)
+            .enumerate()
+            .map(|(i, w)| (i, (w[1] - w[0]).norm()))
+            .fold((0, -1.0), |best, x| if x.1 > best.1 { x } else { best });
+        let mid = (out[i] + out[i + 1]) / 2.0;
+        out.insert(i + 1, mid);
+    }
+    out
+}

@@ -1,0 +1,156 @@
+//! Step 4, Algorithm 3 (Extract): obstacle feature points E_i, the fuzzy center
+//! C (Eq. 5 / Eq. 27) and Judge_Side; plus the passing-side points that Step 5
+//! amplifies.
+//!
+//! Feature points by shape class (Obs_Feature):
+//! * polygons (rectangle, triangle, N-gon, the non-convex star and L): their
+//!   turning points, the vertices;
+//! * circles: the ray construction of Figure 2 / Eq. 34, `circle_rays` rays
+//!   through O0 at equal angles over the passing half-plane (4 rays are the
+//!   paper's 60 degrees apart), hitting the margin-inflated circle;
+//! * irregular polygons: their vertices, reduced by the bounding construction
+//!   of Eq. 10 when the curve points are formed.
+//!
+//! Judge_Side: the path passes on the side of the start-end line opposite C
+//! (the geometry of Section 5's proof, where C lies y0 beyond O0 and the curve
+//! goes round the far side). For a circle C is its centre, the limit of Eq. 5
+//! over evenly spread boundary points (the rays depend on the side, so they
+//! cannot define it).
+//!
+//! What the paper leaves vague, fixed here: the curve must keep a margin, so
+//! the points that Step 5 amplifies are those of the margin-inflated obstacle
+//! (conservative offset points, see `geometry::offset`) on the passing side,
+//! reduced to their hull as seen from that side ("it is not necessary to
+//! consider multiple adjacent feature points repeatedly", Section 4, Step 5),
+//! and framed by x_left and x_right, which Eq. 7 amplifies too.
+
+use super::problem::{Side, SidePolicy};
+use crate::geometry::hull::chain;
+use crate::geometry::offset::offset_points;
+use crate::geometry::{LineFrame, ShapeClass, Vec2, WorldShape};
+
+/// What Algorithm 3 extracts for one blocking obstacle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleFeatures {
+    /// x_left and x_right as line parameters.
+    pub x_left: f64,
+    pub x_right: f64,
+    /// O0, midpoint of x_left and x_right (Eq. 4).
+    pub center_point: Vec2,
+    /// E_i.
+    pub feature_points: Vec<Vec2>,
+    /// C (Eq. 5).
+    pub fuzzy_center: Vec2,
+    pub side: Side,
+    /// Points of the curve before amplification, ordered along the line from
+    /// x_left to x_right, on the passing side.
+    pub passing_points: Vec<Vec2>,
+}
+
+/// Judge_Side with hysteresis: keep `previous` while C is within the band.
+pub fn judge_side(
+    line: &LineFrame,
+    fuzzy_center: Vec2,
+    previous: Option<Side>,
+    policy: SidePolicy,
+) -> Side {
+    match policy {
+        SidePolicy::Fixed { side } => side,
+        SidePolicy::OppositeFuzzyCenter { hysteresis } => {
+            let w = line.side_of(fuzzy_center);
+            match previous {
+                Some(side) if w.abs() <= hysteresis => side,
+                _ if w > 0.0 => Side::Right,
+                _ => Side::Left,
+            }
+        }
+    }
+}
+
+/// The fuzzy center C of a shape (Eq. 5; the centre for circles).
+pub fn fuzzy_center(shape: &WorldShape) -> Vec2 {
+    match shape {
+        WorldShape::Circle { center, .. } => *center,
+        WorldShape::Polygon { vertices, .. } => {
+            vertices.iter().sum::<Vec2>() / vertices.len() as f64
+        }
+    }
+}
+
+/// Algorithm 3 for one obstacle whose margin region meets the line on `[x_left, x_right]`.
+pub fn extract(
+    line: &LineFrame,
+    shape: &WorldShape,
+    margin: f64,
+    (x_left, x_right): (f64, f64),
+    side: Side,
+    circle_rays: usize,
+    scratch: &mut Vec<Vec2>,
+) -> ObstacleFeatures {
+    let center_point = line.point_at((x_left + x_right) / 2.0);
+    let sign = side.sign();
+    let fuzzy_center = fuzzy_center(shape);
+    let (feature_points, passing_points) = match shape {
+        WorldShape::Circle { center, radius } => {
+            let r = radius + margin;
+            let f = center_point - center;
+            let rays: Vec<Vec2> = (0..circle_rays)
+                .rev()
+                .map(|i| {
+                    let a = std::f64::consts::PI * i as f64 / (circle_rays - 1) as f64;
+                    let d = line.axis * a.cos() + line.normal * (sign * a.sin());
+                    let b = f.dot(&d);
+                    let t = -b + (b * b - (f.norm_squared() - r * r)).max(0.0).sqrt();
+                    center_point + d * t
+                })
+                .collect();
+            (rays.clone(), rays)
+        }
+        WorldShape::Polygon { vertices, class } => {
+            scratch.clear();
+            offset_points(shape, margin, scratch);
+            // Line coordinates with w measured towards the passing side.
+            let mut pts: Vec<Vec2> = Vec::with_capacity(scratch.len() + 2);
+            pts.push(Vec2::new(x_left, 0.0));
+            pts.push(Vec2::new(x_right, 0.0));
+            pts.extend(scratch.iter().map(|p| {
+                let q = line.to_line(*p);
+                Vec2::new(q.x, q.y * sign)
+            }));
+            pts.retain(|q| q.y >= 0.0);
+            let passing: Vec<Vec2> = if *class == ShapeClass::Irregular {
+                // Eq. 10: the bounding corners (min u, 0), (min u, max w), (max u, max w), (max u, 0).
+                let (lo, hi) = pts
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                        (a.min(q.x), b.max(q.x))
+                    });
+                let top = pts.iter().fold(0.0f64, |a, q| a.max(q.y));
+                vec![
+                    Vec2::new(lo, 0.0),
+                    Vec2::new(lo, top),
+                    Vec2::new(hi, top),
+                    Vec2::new(hi, 0.0),
+                ]
+            } else {
+                pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+                // Upper hull from left to right: right turns only.
+                chain(pts.into_iter(), -1.0)
+            };
+            let world = passing
+                .into_iter()
+                .map(|q| line.to_world(Vec2::new(q.x, q.y * sign)))
+                .collect();
+            (vertices.clone(), world)
+        }
+    };
+    ObstacleFeatures {
+        x_left,
+        x_right,
+        center_point,
+        feature_points,
+        fuzzy_center,
+        side,
+        passing_points,
+    }
+}

@@ -1,0 +1,72 @@
+//! The GTVP planner (the paper's Sections 3-5), on 2-D geometry only: no
+//! rapier, no rerun, so it can be benchmarked and property-tested alone.
+//!
+//! # Algorithm 1, step by step
+//! | paper | here |
+//! |---|---|
+//! | Step 1: x_start, d_start, x_end, d_end (Eq. 1) | [`PlanningProblem`] |
+//! | Step 2: Obs_Information at t | [`Obstacle`] (shape and pose at one instant) |
+//! | Step 3: Algorithm 2, Mid: x_left, x_right, O0 (Eqs. 2-4) | [`center::mid`] (exact, or the paper's stepping with delta) |
+//! | Step 4: Algorithm 3, Extract: E_i, C (Eq. 5, 27), Judge_Side | [`features`] |
+//! | Step 5: Amplify: K = O0 + k (E - O0) (Eqs. 6-10, 28) | [`amplify`] |
+//! | Step 6: Bezier_Function (Eqs. 11-26) | [`bezier`], composed by [`bspline`] |
+//! | Step 7: output, certified | [`certify`], [`GtvpPlanner::plan`] |
+//!
+//! # What the paper leaves vague or misprints, and what is done here
+//! * **Margin.** The paper avoids the obstacle itself and hopes the scale k
+//!   gives room. Here the margin (robot radius + safety distance + an allowance
+//!   for links being chords of the curve) is part of the geometry: an obstacle
+//!   blocks when the line passes within the margin of it, and Step 5 amplifies
+//!   points of the margin-inflated obstacle, so k = 1.3 suffices where the
+//!   paper used 2.
+//! * **Eq. 6 / Eq. 28** print K = k E - O0; Eq. 7 shows the homothety
+//!   K = O0 + k (E - O0), which is used.
+//! * **Section 5** writes the breakpoint of f(k) as "1/sqrt(1)9", i.e. 1/sqrt(19),
+//!   and its k there is y0 / r, not the scale coefficient. Its proof checks
+//!   only p(0.5); `tests/circle_proof.rs` checks the whole curve.
+//! * **Multi-obstacle composition (Section 4)** only says the feature points
+//!   of all obstacles are "filtered" into one curve. Here every blocking
+//!   obstacle contributes its amplified passing points, groups are chained by
+//!   their O0 along the line, and the control polygon is the control polygon
+//!   of a clamped uniform B-spline of degree n, converted exactly into n-degree
+//!   Bezier pieces ([`bspline`]). Why: with one obstacle and n+1 points it is
+//!   exactly the paper's Bezier curve; for any number of obstacles it stays
+//!   C^{n-1} (G2 for n >= 3) at every joint, keeps each piece in the hull of
+//!   n+1 nearby control points (local control: an obstacle moves the path only
+//!   near itself, which keeps consecutive plans close) and its order is a free
+//!   parameter for Table 2. A single curve of order N over all points would
+//!   need N = number of points and pulls away from every feature.
+//! * **Certification and repair.** The construction is a heuristic; every
+//!   curve is certified with a rigorous lower bound on its clearance
+//!   ([`certify`]). If it falls short, a bounded repair raises k for the
+//!   offending obstacle, then flips its side, and for obstacles that do not
+//!   block the line (but the detour comes near them) moves the control points
+//!   that shape the closest approach away from them. If the margin is still
+//!   not met the plan is `Infeasible` and names the obstacles.
+//! * **Temporal consistency.** [`GtvpPlanner`] remembers each obstacle's side
+//!   (Judge_Side keeps it while C is within a hysteresis band of the line) and
+//!   its repaired k, which relaxes back by 2 % a tick.
+//!
+//! # Limitations
+//! The path is planned for the centre line; the body's width and the links'
+//! chords are covered by the margin. The radius of curvature is reported, not
+//! enforced: a path tighter than the robot can bend is returned with
+//! `min_radius` below the robot's (the follow-the-leader mapping clamps the
+//! joints). Obstacles are passed in the order of their O0 along the line; two
+//! blocking obstacles that overlap along the line on opposite sides are
+//! chained in that order and left to certification.
+
+pub mod amplify;
+pub mod bezier;
+pub mod bspline;
+pub mod center;
+pub mod certify;
+pub mod features;
+pub mod gtvp;
+pub mod outcome;
+pub mod problem;
+
+pub use bezier::Bezier;
+pub use gtvp::GtvpPlanner;
+pub use outcome::{Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanStatus, Repair};
+pub use problem::{MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy};

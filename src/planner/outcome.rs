@@ -1,0 +1,109 @@
+//! What a plan returns: the path, everything that explains it, and its status
+//! (certified, repaired or infeasible, after OMPL's exact / approximate /
+//! infeasible planner status).
+
+use super::bezier::Bezier;
+use super::problem::Side;
+use crate::geometry::{ShapeClass, Vec2};
+
+/// Outcome of one plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanStatus {
+    /// The construction met the margin as built.
+    Certified,
+    /// The margin is met after the repairs listed in the plan.
+    Repaired,
+    /// No path is returned: see `Plan::infeasible`.
+    Infeasible,
+}
+
+/// A repair step taken within one plan.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Repair {
+    /// The scale coefficient of an obstacle was raised.
+    RaiseScale { obstacle: String, scale: f64 },
+    /// The obstacle is now passed on the other side.
+    FlipSide { obstacle: String, side: Side },
+    /// Control points near the closest approach were moved away from it.
+    PushControlPoints {
+        obstacle: String,
+        points: usize,
+        distance: f64,
+    },
+}
+
+/// Why no path is returned.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Infeasibility {
+    /// The obstacles that block.
+    pub blocking: Vec<String>,
+    pub reason: String,
+}
+
+/// Per-obstacle explanation (Algorithms 2 and 3, Step 5).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleReport {
+    pub name: String,
+    pub class: ShapeClass,
+    /// The start-end line passes within the margin of it.
+    pub blocking: bool,
+    pub x_left: Option<Vec2>,
+    pub x_right: Option<Vec2>,
+    /// O0.
+    pub center_point: Option<Vec2>,
+    /// E_i (empty when not blocking).
+    pub feature_points: Vec<Vec2>,
+    /// C.
+    pub fuzzy_center: Vec2,
+    pub side: Option<Side>,
+    /// k used for this obstacle.
+    pub scale: Option<f64>,
+    /// K: amplified points entering the control polygon.
+    pub amplified_points: Vec<Vec2>,
+    /// Certified lower bound of the path's clearance to this obstacle.
+    pub clearance: f64,
+}
+
+/// Geometric smoothness at the joints between pieces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Continuity {
+    G0,
+    G1,
+    G2,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Metrics {
+    /// Arc length (m).
+    pub length: f64,
+    /// Rigorous lower bound of the clearance over the whole curve (m).
+    pub certified_clearance: f64,
+    /// Smallest radius of curvature at the sample points (m).
+    pub min_radius: f64,
+    pub continuity: Continuity,
+    /// Largest distance between this curve and the previous plan's (m), when there was one.
+    pub change_from_previous: Option<f64>,
+}
+
+/// One plan: the path as Bezier pieces, and its explanation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub status: PlanStatus,
+    /// Required clearance of the centre line (m).
+    pub margin: f64,
+    /// The path; empty when infeasible.
+    pub pieces: Vec<Bezier>,
+    /// The B-spline control polygon the pieces come from (P_i^0).
+    pub control_polygon: Vec<Vec2>,
+    pub obstacles: Vec<ObstacleReport>,
+    pub repairs: Vec<Repair>,
+    pub metrics: Metrics,
+    pub infeasible: Option<Infeasibility>,
+}
+
+impl Plan {
+    pub fn is_feasible(&self) -> bool {
+        self.status != PlanStatus::Infeasible
+    }
+}
