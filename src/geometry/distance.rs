@@ -7,9 +7,9 @@
 
 use super::{Vec2, WorldShape, cross};
 
-/// Distance from `p` to the segment `ab`.
+/// Squared distance from `p` to the segment `ab`.
 #[inline]
-pub fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+pub fn point_segment_distance_squared(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     let ab = b - a;
     let len2 = ab.norm_squared();
     let t = if len2 > 0.0 {
@@ -17,7 +17,13 @@ pub fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     } else {
         0.0
     };
-    (a + ab * t - p).norm()
+    (a + ab * t - p).norm_squared()
+}
+
+/// Distance from `p` to the segment `ab`.
+#[inline]
+pub fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    point_segment_distance_squared(p, a, b).sqrt()
 }
 
 /// True when the closed segments `ab` and `cd` share a point.
@@ -39,16 +45,33 @@ pub fn segments_intersect(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> bool {
         || (d4 == 0.0 && point_segment_distance(d, a, b) == 0.0)
 }
 
-/// Distance between the segments `ab` and `cd` (0 when they intersect).
+/// Squared distance between the segments `ab` and `cd` (0 when they intersect).
 #[inline]
-pub fn segment_segment_distance(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f64 {
+pub fn segment_segment_distance_squared(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f64 {
     if segments_intersect(a, b, c, d) {
         return 0.0;
     }
-    point_segment_distance(a, c, d)
-        .min(point_segment_distance(b, c, d))
-        .min(point_segment_distance(c, a, b))
-        .min(point_segment_distance(d, a, b))
+    point_segment_distance_squared(a, c, d)
+        .min(point_segment_distance_squared(b, c, d))
+        .min(point_segment_distance_squared(c, a, b))
+        .min(point_segment_distance_squared(d, a, b))
+}
+
+/// Distance between the segments `ab` and `cd` (0 when they intersect).
+#[inline]
+pub fn segment_segment_distance(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f64 {
+    segment_segment_distance_squared(a, b, c, d).sqrt()
+}
+
+/// An upper bound of the distance from any interior point to the boundary:
+/// the larger side of the bounding box.
+#[inline]
+fn polygon_extent(vertices: &[Vec2]) -> f64 {
+    let (lo, hi) = vertices.iter().fold(
+        (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), v| (lo.inf(v), hi.sup(v)),
+    );
+    (hi - lo).max()
 }
 
 /// Distance from `p` to a shape (0 inside).
@@ -56,13 +79,16 @@ pub fn point_shape_distance(p: Vec2, shape: &WorldShape) -> f64 {
     match shape {
         WorldShape::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
         WorldShape::Polygon { vertices, .. } => {
-            if super::shape::point_in_polygon(p, vertices) {
+            let n = vertices.len();
+            let d = (0..n)
+                .map(|i| point_segment_distance_squared(p, vertices[i], vertices[(i + 1) % n]))
+                .fold(f64::INFINITY, f64::min)
+                .sqrt();
+            // Inside needs testing only when p is no farther than the polygon's extent.
+            if d <= polygon_extent(vertices) && super::shape::point_in_polygon(p, vertices) {
                 return 0.0;
             }
-            let n = vertices.len();
-            (0..n)
-                .map(|i| point_segment_distance(p, vertices[i], vertices[(i + 1) % n]))
-                .fold(f64::INFINITY, f64::min)
+            d
         }
     }
 }
@@ -74,18 +100,20 @@ pub fn segment_shape_distance(a: Vec2, b: Vec2, shape: &WorldShape) -> f64 {
             (point_segment_distance(*center, a, b) - radius).max(0.0)
         }
         WorldShape::Polygon { vertices, .. } => {
-            // A segment wholly inside the polygon crosses no edge.
-            if super::shape::point_in_polygon(a, vertices) {
-                return 0.0;
-            }
             let n = vertices.len();
             let mut best = f64::INFINITY;
             for i in 0..n {
-                let d = segment_segment_distance(a, b, vertices[i], vertices[(i + 1) % n]);
+                let d = segment_segment_distance_squared(a, b, vertices[i], vertices[(i + 1) % n]);
                 if d == 0.0 {
                     return 0.0;
                 }
                 best = best.min(d);
+            }
+            let best = best.sqrt();
+            // Crossing no edge, the segment is wholly inside or wholly outside; it
+            // can be inside only when it is no farther from an edge than the polygon's extent.
+            if best <= polygon_extent(vertices) && super::shape::point_in_polygon(a, vertices) {
+                return 0.0;
             }
             best
         }

@@ -21,7 +21,7 @@ impl LineFrame {
     pub fn new(start: Vec2, end: Vec2) -> Option<Self> {
         let d = end - start;
         let length = d.norm();
-        if !(length > 0.0) {
+        if length.is_nan() || length <= 0.0 {
             return None;
         }
         let axis = d / length;

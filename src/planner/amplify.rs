@@ -14,8 +14,10 @@
 //! * Multi-obstacle (Section 4): groups are chained in the order of their O0
 //!   along the line. A homothety about O0 also stretches along the line, which
 //!   for an obstacle near x_start (the L at t = 100 s) would throw points
-//!   behind the start; each k is therefore capped so the group stays within the
-//!   room between its neighbours' O0 (never below 1).
+//!   behind the start. So the component along the line is scaled by k capped
+//!   to keep the group within the room between its neighbours' O0 (never
+//!   below 1), while the component across the line keeps the full k. Where
+//!   there is room (the cap does not bite) this is exactly Eq. 7's homothety.
 //! * Legs longer than `leg` are subdivided: a B-spline follows a densely and
 //!   evenly spaced polygon closely, so each feature shapes the curve locally
 //!   (with a few widely spaced points a narrow feature such as a star tip is
@@ -30,6 +32,15 @@ pub fn homothety(p: Vec2, center: Vec2, k: f64) -> Vec2 {
     center + (p - center) * k
 }
 
+/// The homothety with its component along the line scaled by `along` instead of `k`.
+#[inline]
+pub fn capped_homothety(p: Vec2, center: Vec2, k: f64, along: f64, line: &LineFrame) -> Vec2 {
+    let d = p - center;
+    let u = d.dot(&line.axis);
+    let w = d.dot(&line.normal);
+    center + line.axis * (u * along) + line.normal * (w * k)
+}
+
 /// One blocking obstacle's contribution to the control polygon.
 #[derive(Debug, Clone)]
 pub struct Group {
@@ -37,8 +48,10 @@ pub struct Group {
     pub features: ObstacleFeatures,
     /// The k asked for (state and repairs).
     pub requested_scale: f64,
-    /// The k used after the room cap.
+    /// k, applied across the line.
     pub scale: f64,
+    /// The k applied along the line: `scale` capped by the room (equal to it when there is room).
+    pub along_scale: f64,
     /// K: the amplified passing points.
     pub amplified: Vec<Vec2>,
 }
@@ -76,13 +89,14 @@ pub fn amplify_groups(line: &LineFrame, groups: &mut [Group], gap: f64) {
         if umax > o {
             k = k.min((hi - o) / (umax - o));
         }
-        g.scale = k.max(1.0);
+        g.scale = g.requested_scale;
+        g.along_scale = k.max(1.0).min(g.scale);
         let c = g.features.center_point;
         g.amplified = g
             .features
             .passing_points
             .iter()
-            .map(|p| homothety(*p, c, g.scale))
+            .map(|p| capped_homothety(*p, c, g.scale, g.along_scale, line))
             .collect();
     }
 }

@@ -92,14 +92,15 @@ impl Bezier {
 
 /// Bernstein basis, first and second derivatives, evaluated once for a fixed
 /// list of parameters (Eqs. 19-25: "the matrix related to kappa can be solved in
-/// advance"). Row `i` holds the weights of the control points at sample `i`.
+/// advance"). Row `r` of each matrix holds the weights of the n+1 control
+/// points at sample `r` (row-major, `degree + 1` columns).
 #[derive(Debug, Clone)]
 pub struct BernsteinBasis {
     pub degree: usize,
     pub params: Vec<f64>,
-    pub b0: nalgebra::DMatrix<f64>,
-    pub b1: nalgebra::DMatrix<f64>,
-    pub b2: nalgebra::DMatrix<f64>,
+    pub b0: Vec<f64>,
+    pub b1: Vec<f64>,
+    pub b2: Vec<f64>,
 }
 
 impl BernsteinBasis {
@@ -108,25 +109,25 @@ impl BernsteinBasis {
             .map(|i| i as f64 / (samples - 1).max(1) as f64)
             .collect();
         let n = degree;
-        let mut b0 = nalgebra::DMatrix::zeros(samples, n + 1);
-        let mut b1 = nalgebra::DMatrix::zeros(samples, n + 1);
-        let mut b2 = nalgebra::DMatrix::zeros(samples, n + 1);
-        for (r, &s) in params.iter().enumerate() {
+        let (mut b0, mut b1, mut b2) = (Vec::new(), Vec::new(), Vec::new());
+        for &s in &params {
             for i in 0..=n {
-                b0[(r, i)] = bernstein(n, i, s);
-                if n >= 1 {
-                    // d/ds B_{n,i} = n (B_{n-1,i-1} - B_{n-1,i}) (Eq. 24 collected by control point).
-                    b1[(r, i)] = n as f64
-                        * (bernstein_or_zero(n - 1, i as isize - 1, s)
-                            - bernstein_or_zero(n - 1, i as isize, s));
-                }
-                if n >= 2 {
-                    let m = (n * (n - 1)) as f64;
-                    b2[(r, i)] = m
-                        * (bernstein_or_zero(n - 2, i as isize - 2, s)
-                            - 2.0 * bernstein_or_zero(n - 2, i as isize - 1, s)
-                            + bernstein_or_zero(n - 2, i as isize, s));
-                }
+                let i = i as isize;
+                b0.push(bernstein_or_zero(n, i, s));
+                // d/ds B_{n,i} = n (B_{n-1,i-1} - B_{n-1,i}) (Eq. 24 collected by control point).
+                b1.push(if n >= 1 {
+                    n as f64 * (bernstein_or_zero(n - 1, i - 1, s) - bernstein_or_zero(n - 1, i, s))
+                } else {
+                    0.0
+                });
+                b2.push(if n >= 2 {
+                    (n * (n - 1)) as f64
+                        * (bernstein_or_zero(n - 2, i - 2, s)
+                            - 2.0 * bernstein_or_zero(n - 2, i - 1, s)
+                            + bernstein_or_zero(n - 2, i, s))
+                } else {
+                    0.0
+                });
             }
         }
         Self {
@@ -147,14 +148,17 @@ impl BernsteinBasis {
         d2: &mut Vec<Vec2>,
     ) {
         debug_assert_eq!(curve.degree(), self.degree);
+        let cols = self.degree + 1;
+        let cp = &curve.points[..cols];
         for (m, out) in [(&self.b0, pts), (&self.b1, d1), (&self.b2, d2)] {
             out.clear();
-            for r in 0..m.nrows() {
-                let mut acc = Vec2::zeros();
-                for (i, p) in curve.points.iter().enumerate() {
-                    acc += p * m[(r, i)];
+            for row in m.chunks_exact(cols) {
+                let (mut x, mut y) = (0.0, 0.0);
+                for i in 0..cols {
+                    x += row[i] * cp[i].x;
+                    y += row[i] * cp[i].y;
                 }
-                out.push(acc);
+                out.push(Vec2::new(x, y));
             }
         }
     }
@@ -180,7 +184,8 @@ fn bernstein_or_zero(n: usize, i: isize, s: f64) -> f64 {
 /// Radius of curvature from first and second derivatives (Eq. 26); infinite on
 /// straight stretches.
 pub fn radius_of_curvature(d1: Vec2, d2: Vec2) -> f64 {
-    let num = d1.norm_squared().powf(1.5);
+    let n2 = d1.norm_squared();
+    let num = n2 * n2.sqrt();
     let den = (d1.x * d2.y - d2.x * d1.y).abs();
     if den == 0.0 { f64::INFINITY } else { num / den }
 }

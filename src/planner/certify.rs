@@ -14,6 +14,7 @@
 //! [`ROUNDING`] to every eps.
 
 use super::bezier::Bezier;
+use crate::geometry::distance::point_segment_distance_squared;
 use crate::geometry::{
     Vec2, WorldShape, point_segment_distance, point_shape_distance, segment_shape_distance,
 };
@@ -42,89 +43,128 @@ pub struct ObstacleBound {
     pub witness: Witness,
 }
 
+/// Largest degree certified without allocation.
+const MAX_POINTS: usize = 16;
+
+/// The running state of one obstacle's certification.
+struct Search<'a> {
+    shape: &'a WorldShape,
+    center: Vec2,
+    radius: f64,
+    tolerance: f64,
+    upper: f64,
+    witness: Witness,
+    lower: f64,
+    budget: usize,
+}
+
+impl Search<'_> {
+    fn consider(&mut self, p: Vec2, piece: usize, s: f64) {
+        let d = point_shape_distance(p, self.shape);
+        if d < self.upper {
+            self.upper = d;
+            self.witness = Witness { piece, s, point: p };
+        }
+    }
+
+    fn close(&mut self, bound: f64) {
+        self.lower = self.lower.min(bound);
+    }
+
+    /// Bound the sub-curve with control points `pts` (parameters s0..s1 of `piece`).
+    fn refine(&mut self, pts: &[Vec2], piece: usize, s0: f64, s1: f64) {
+        let n = pts.len();
+        let (a, b) = (pts[0], pts[n - 1]);
+        let eps = pts
+            .iter()
+            .map(|q| point_segment_distance_squared(*q, a, b))
+            .fold(0.0, f64::max)
+            .sqrt()
+            + ROUNDING;
+        // The bounding circle gives a cheap lower bound first.
+        let coarse = (point_segment_distance(self.center, a, b) - self.radius - eps).max(0.0);
+        if coarse >= self.upper - self.tolerance {
+            return self.close(coarse);
+        }
+        let chord = segment_shape_distance(a, b, self.shape);
+        let bound = (chord - eps).max(0.0);
+        // The end points are on the curve; they can only improve the upper
+        // bound when the chord, which is no farther, is below it.
+        if chord < self.upper {
+            self.consider(a, piece, s0);
+            self.consider(b, piece, s1);
+        }
+        if eps <= self.tolerance || bound >= self.upper - self.tolerance || self.budget == 0 {
+            return self.close(bound);
+        }
+        self.budget -= 1;
+        let mut left = [Vec2::zeros(); MAX_POINTS];
+        let mut right = [Vec2::zeros(); MAX_POINTS];
+        let mut work = [Vec2::zeros(); MAX_POINTS];
+        work[..n].copy_from_slice(pts);
+        left[0] = work[0];
+        right[n - 1] = work[n - 1];
+        for j in 1..n {
+            for i in 0..n - j {
+                work[i] = (work[i] + work[i + 1]) * 0.5;
+            }
+            left[j] = work[0];
+            right[n - 1 - j] = work[n - 1 - j];
+        }
+        let sm = 0.5 * (s0 + s1);
+        self.refine(&left[..n], piece, s0, sm);
+        self.refine(&right[..n], piece, sm, s1);
+    }
+}
+
 /// Certify `pieces` against one obstacle.
 pub fn certify_obstacle(pieces: &[Bezier], shape: &WorldShape, tolerance: f64) -> ObstacleBound {
     let (center, radius) = shape.bounding_circle();
-    let mut upper = f64::INFINITY;
-    let mut witness = Witness {
-        piece: 0,
-        s: 0.0,
-        point: pieces[0].points[0],
+    let mut search = Search {
+        shape,
+        center,
+        radius,
+        tolerance,
+        upper: f64::INFINITY,
+        witness: Witness {
+            piece: 0,
+            s: 0.0,
+            point: pieces[0].points[0],
+        },
+        lower: f64::INFINITY,
+        budget: BRANCH_BUDGET,
     };
-    // Seed the upper bound with the piece end points.
-    for (k, piece) in pieces.iter().enumerate() {
-        let p = piece.points[0];
-        let d = point_shape_distance(p, shape);
-        if d < upper {
-            upper = d;
-            witness = Witness {
-                piece: k,
-                s: 0.0,
-                point: p,
-            };
-        }
+    // Pieces nearest first: the upper bound tightens early and far pieces are
+    // then rejected by their box alone.
+    let mut order: Vec<(f64, usize)> = pieces
+        .iter()
+        .enumerate()
+        .map(|(k, piece)| {
+            let (lo, hi) = bounding_box(&piece.points);
+            ((center - center.sup(&lo).inf(&hi)).norm() - radius, k)
+        })
+        .collect();
+    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some(&(_, k)) = order.first() {
+        let piece = &pieces[k];
+        search.consider(piece.points[0], k, 0.0);
+        search.consider(piece.points[piece.points.len() - 1], k, 1.0);
     }
-    let last = pieces.len() - 1;
-    let p = *pieces[last].points.last().unwrap_or(&witness.point);
-    let d = point_shape_distance(p, shape);
-    if d < upper {
-        upper = d;
-        witness = Witness {
-            piece: last,
-            s: 1.0,
-            point: p,
-        };
-    }
-
-    let mut lower = f64::INFINITY;
-    let mut budget = BRANCH_BUDGET;
-    let mut stack: Vec<(usize, f64, f64, Bezier)> = Vec::new();
-    for (k, piece) in pieces.iter().enumerate() {
-        // Cheap rejection through the bounding circle and the control points' box.
-        let (lo, hi) = bounding_box(&piece.points);
-        let box_gap = (center - center.sup(&lo).inf(&hi)).norm() - radius;
-        if box_gap >= upper {
-            lower = lower.min(box_gap);
-            continue;
-        }
-        stack.push((k, 0.0, 1.0, piece.clone()));
-        while let Some((k, s0, s1, curve)) = stack.pop() {
-            let a = curve.points[0];
-            let b = *curve.points.last().unwrap_or(&a);
-            let eps = curve
-                .points
-                .iter()
-                .map(|q| point_segment_distance(*q, a, b))
-                .fold(0.0, f64::max)
-                + ROUNDING;
-            let chord = segment_shape_distance(a, b, shape);
-            let bound = (chord - eps).max(0.0);
-            for (s, p) in [(s0, a), (s1, b)] {
-                let d = point_shape_distance(p, shape);
-                if d < upper {
-                    upper = d;
-                    witness = Witness {
-                        piece: k,
-                        s,
-                        point: p,
-                    };
-                }
-            }
-            if eps <= tolerance || bound >= upper - tolerance || budget == 0 {
-                lower = lower.min(bound);
-                continue;
-            }
-            budget -= 1;
-            let (l, r) = curve.split(0.5);
-            let sm = 0.5 * (s0 + s1);
-            stack.push((k, sm, s1, r));
-            stack.push((k, s0, sm, l));
+    for &(box_gap, k) in &order {
+        let pts = &pieces[k].points;
+        if box_gap >= search.upper {
+            search.close(box_gap);
+        } else if pts.len() > MAX_POINTS {
+            // Beyond the stack arrays: bound by the hull's box alone (still rigorous).
+            search.close(box_gap.max(0.0));
+        } else {
+            search.refine(pts, k, 0.0, 1.0);
         }
     }
     ObstacleBound {
-        lower: lower.min(upper),
-        upper,
-        witness,
+        lower: search.lower.min(search.upper),
+        upper: search.upper,
+        witness: search.witness,
     }
 }
 

@@ -133,7 +133,18 @@ pub fn extract(
                     Vec2::new(hi, 0.0),
                 ]
             } else {
-                pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+                // At equal u the line point goes first on the left and last on the
+                // right, so the chain starts at x_left and ends at x_right when the
+                // margin region's sides stand straight above them.
+                let middle = (x_left + x_right) / 2.0;
+                pts.sort_by(|a, b| {
+                    let by_w = if a.x < middle {
+                        a.y.total_cmp(&b.y)
+                    } else {
+                        b.y.total_cmp(&a.y)
+                    };
+                    a.x.total_cmp(&b.x).then(by_w)
+                });
                 // Upper hull from left to right: right turns only.
                 chain(pts.into_iter(), -1.0)
             };

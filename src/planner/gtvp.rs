@@ -15,8 +15,10 @@ use super::outcome::{
 use super::problem::{PlannerParams, PlanningProblem, Side};
 use crate::geometry::{LineFrame, Vec2, WorldShape, point_segment_distance, point_shape_distance};
 
-/// Samples per piece for length, curvature and plan-to-plan change.
+/// Samples per piece for length and curvature.
 const METRIC_SAMPLES: usize = 9;
+/// Of those, every CHANGE_STRIDE-th is kept to compare consecutive plans.
+const CHANGE_STRIDE: usize = 2;
 /// Per tick, a remembered k relaxes towards the nominal k by this factor.
 const SCALE_RELAX: f64 = 1.02;
 
@@ -123,6 +125,7 @@ impl GtvpPlanner {
                         features,
                         requested_scale: scales[i],
                         scale: 0.0,
+                        along_scale: 0.0,
                         amplified: vec![],
                     });
                 }
@@ -261,8 +264,8 @@ impl GtvpPlanner {
             }
             let k = pts.len() - 1;
             last = Some((pts[k], d1[k], d2[k]));
-            let skip = usize::from(!samples.is_empty());
-            samples.extend_from_slice(&pts[skip..]);
+            let skip = usize::from(!samples.is_empty()) * CHANGE_STRIDE;
+            samples.extend(pts.iter().skip(skip).step_by(CHANGE_STRIDE));
         }
         let change_from_previous = self
             .previous
@@ -357,22 +360,29 @@ fn one_sided(a: &[Vec2], b: &[Vec2]) -> f64 {
     if b.len() < 2 {
         return a.iter().map(|p| (p - b[0]).norm()).fold(0.0, f64::max);
     }
-    // Walk along b with the samples of a: consecutive samples have nearby closest segments.
+    // Consecutive samples of `a` have nearby closest segments on `b`: start
+    // from the last one and walk while the distance falls.
+    let last = b.len() - 2;
+    let seg = |p: Vec2, k: usize| point_segment_distance(p, b[k], b[k + 1]);
     let mut j = 0usize;
     let mut worst: f64 = 0.0;
-    const WINDOW: usize = 12;
     for p in a {
-        let lo = j.saturating_sub(WINDOW);
-        let hi = (j + WINDOW).min(b.len() - 2);
-        let (mut best, mut best_j) = (f64::INFINITY, j);
-        for k in lo..=hi {
-            let d = point_segment_distance(*p, b[k], b[k + 1]);
-            if d < best {
-                best = d;
-                best_j = k;
+        let mut best = seg(*p, j);
+        loop {
+            let forward = (j < last).then(|| seg(*p, j + 1));
+            let backward = (j > 0).then(|| seg(*p, j - 1));
+            match (forward, backward) {
+                (Some(f), _) if f < best => {
+                    best = f;
+                    j += 1;
+                }
+                (_, Some(bk)) if bk < best => {
+                    best = bk;
+                    j -= 1;
+                }
+                _ => break,
             }
         }
-        j = best_j;
         worst = worst.max(best);
     }
     worst

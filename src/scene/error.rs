@@ -1,0 +1,71 @@
+//! Errors in scene files: each names the file, the item and the field, with
+//! line and column where the parser has them.
+
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}", self.render())]
+pub struct SceneError {
+    pub path: PathBuf,
+    /// 1-based line and column.
+    pub position: Option<(u32, u32)>,
+    /// e.g. "obstacle `star`", "[task]".
+    pub item: Option<String>,
+    pub field: Option<String>,
+    pub message: String,
+}
+
+impl SceneError {
+    pub fn new(path: &Path, message: impl Into<String>) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            position: None,
+            item: None,
+            field: None,
+            message: message.into(),
+        }
+    }
+
+    /// Place the error at a byte offset of the file's text.
+    pub fn at(mut self, text: &str, offset: Option<usize>) -> Self {
+        if let Some(offset) = offset {
+            let (line, column) = line_column(text, offset);
+            self.position = Some((line as u32, column as u32));
+        }
+        self
+    }
+
+    pub fn item(mut self, item: impl Into<String>) -> Self {
+        self.item = Some(item.into());
+        self
+    }
+
+    pub fn field(mut self, field: impl Into<String>) -> Self {
+        self.field = Some(field.into());
+        self
+    }
+
+    fn render(&self) -> String {
+        let mut s = self.path.display().to_string();
+        if let Some((l, c)) = self.position {
+            s += &format!(":{l}:{c}");
+        }
+        s += ": ";
+        match (&self.item, &self.field) {
+            (Some(i), Some(f)) => s += &format!("{i}, field `{f}`: "),
+            (Some(i), None) => s += &format!("{i}: "),
+            (None, Some(f)) => s += &format!("field `{f}`: "),
+            (None, None) => {}
+        }
+        s + &self.message
+    }
+}
+
+/// 1-based line and column (in characters) of a byte offset.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..text.floor_char_boundary(offset)];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}

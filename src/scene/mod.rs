@@ -1,0 +1,636 @@
+//! Scene files: the task, the robot and the obstacles with their motion laws.
+//!
+//! A scene is a TOML file in `scenes/` (see `scenes/five_obstacles.toml`).
+//! Lengths in the file are in its declared `units` ("mm" or "m") and are
+//! converted to metres once, here; angles are in degrees in the file and
+//! radians inside; motion laws are expressions in t (seconds). A scene name
+//! resolves to `scenes/NAME.toml`; a path works too.
+
+pub mod error;
+pub mod file;
+pub mod motion;
+
+use std::path::{Path, PathBuf};
+
+pub use error::SceneError;
+use file::{ObstacleDef, PlannerDef, SceneFile, ShapeDef};
+pub use motion::{Expression, MotionLaw};
+use toml::Spanned;
+
+use crate::geometry::{Pose2, Shape, ShapeClass, Vec2};
+use crate::planner::{MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy};
+
+/// The unit lengths are written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Units {
+    Millimetres,
+    Metres,
+}
+
+impl Units {
+    /// Metres per scene unit.
+    pub fn to_si(self) -> f64 {
+        match self {
+            Units::Millimetres => 1e-3,
+            Units::Metres => 1.0,
+        }
+    }
+
+    /// Scene units per metre.
+    pub fn from_si(self) -> f64 {
+        1.0 / self.to_si()
+    }
+
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Units::Millimetres => "mm",
+            Units::Metres => "m",
+        }
+    }
+}
+
+/// The task, in SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Task {
+    pub start: Vec2,
+    /// Radians.
+    pub start_direction: f64,
+    pub end: Vec2,
+    pub end_direction: f64,
+    pub safety_distance: f64,
+    /// m/s.
+    pub deploy_speed: f64,
+}
+
+/// An obstacle: its cross-section and how it moves.
+#[derive(Debug, Clone)]
+pub struct SceneObstacle {
+    pub name: String,
+    pub shape: Shape,
+    pub motion: MotionLaw,
+    /// Prism height along z (m).
+    pub height: f64,
+}
+
+/// Planner settings from the scene, applied over the defaults.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlannerSettings {
+    pub scale: Option<f64>,
+    pub order: Option<usize>,
+    pub margin: Option<f64>,
+    pub leg: Option<f64>,
+    pub circle_rays: Option<usize>,
+    pub max_repairs: Option<usize>,
+    pub max_scale: Option<f64>,
+    pub side_policy: Option<SidePolicy>,
+    pub mid: Option<MidMethod>,
+}
+
+/// A loaded scene, in SI.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub name: String,
+    pub path: PathBuf,
+    pub description: String,
+    pub units: Units,
+    pub duration: f64,
+    pub replan_period: f64,
+    pub dt: f64,
+    pub task: Task,
+    /// Resolved path of the robot's URDF.
+    pub robot_urdf: PathBuf,
+    pub planner: PlannerSettings,
+    pub obstacles: Vec<SceneObstacle>,
+}
+
+/// Where scene names are looked up: `./scenes`, then the project's own.
+pub fn scene_dirs() -> Vec<PathBuf> {
+    let mut dirs = vec![PathBuf::from("scenes")];
+    let own = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    if !dirs.contains(&own) {
+        dirs.push(own);
+    }
+    dirs
+}
+
+/// `NAME` to `scenes/NAME.toml`; anything with a separator or `.toml` is a path.
+pub fn resolve(name_or_path: &str) -> Result<PathBuf, SceneError> {
+    let as_path = Path::new(name_or_path);
+    if name_or_path.ends_with(".toml")
+        || name_or_path.contains(std::path::MAIN_SEPARATOR)
+        || as_path.exists()
+    {
+        return Ok(as_path.to_path_buf());
+    }
+    let tried: Vec<PathBuf> = scene_dirs()
+        .into_iter()
+        .map(|d| d.join(format!("{name_or_path}.toml")))
+        .collect();
+    tried.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
+        let list = tried
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ");
+        SceneError::new(
+            as_path,
+            format!("no scene of that name (looked for {list}); `gtvp scenes` lists them"),
+        )
+    })
+}
+
+/// The scenes that `gtvp scenes` lists: (name, path), sorted, first directory wins.
+pub fn list() -> Vec<(String, PathBuf)> {
+    let mut found: Vec<(String, PathBuf)> = Vec::new();
+    for dir in scene_dirs() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.extension().is_some_and(|x| x == "toml")
+                && let Some(stem) = p.file_stem().and_then(|s| s.to_str())
+                && !found.iter().any(|(n, _)| n == stem)
+            {
+                found.push((stem.to_string(), p));
+            }
+        }
+    }
+    found.sort();
+    found
+}
+
+impl Scene {
+    /// Load a scene by name or path.
+    pub fn load(name_or_path: &str) -> Result<Scene, SceneError> {
+        let path = resolve(name_or_path)?;
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| SceneError::new(&path, format!("cannot read the scene file: {e}")))?;
+        Self::from_str(&text, &path)
+    }
+
+    /// Parse scene text; `path` names the file in errors and anchors relative paths.
+    pub fn from_str(text: &str, path: &Path) -> Result<Scene, SceneError> {
+        let raw: SceneFile = toml::from_str(text).map_err(|e| {
+            SceneError::new(path, e.message().to_string()).at(text, e.span().map(|s| s.start))
+        })?;
+        Loader { text, path }.convert(raw)
+    }
+
+    /// The obstacles at time `t`, placed in the world (SI).
+    pub fn obstacles_at(&self, t: f64) -> Vec<Obstacle> {
+        self.obstacles
+            .iter()
+            .map(|o| Obstacle {
+                name: o.name.clone(),
+                shape: o.shape.placed(&self.pose_at(o, t)),
+            })
+            .collect()
+    }
+
+    /// The pose of one obstacle at `t` (SI).
+    pub fn pose_at(&self, o: &SceneObstacle, t: f64) -> Pose2 {
+        let (x, y, theta) = o.motion.eval(t);
+        let s = self.units.to_si();
+        Pose2::new(Vec2::new(x * s, y * s), theta)
+    }
+
+    /// The planning problem at time `t`.
+    pub fn problem_at(&self, t: f64) -> PlanningProblem {
+        PlanningProblem::new(
+            self.task.start,
+            self.task.start_direction,
+            self.task.end,
+            self.task.end_direction,
+            self.obstacles_at(t),
+        )
+    }
+
+    /// Planner parameters: the scene's settings over the defaults, with the
+    /// centre-line margin `safety_distance + link_radius + chord_allowance`
+    /// unless the scene overrides it, and the robot's minimum radius.
+    pub fn planner_params(
+        &self,
+        link_radius: f64,
+        chord_allowance: f64,
+        min_radius: f64,
+    ) -> PlannerParams {
+        let d = PlannerParams::default();
+        let s = &self.planner;
+        PlannerParams {
+            scale: s.scale.unwrap_or(d.scale),
+            order: s.order.unwrap_or(d.order),
+            margin: s
+                .margin
+                .unwrap_or(self.task.safety_distance + link_radius + chord_allowance),
+            min_radius,
+            side_policy: s.side_policy.unwrap_or(d.side_policy),
+            mid: s.mid.unwrap_or(d.mid),
+            circle_rays: s.circle_rays.unwrap_or(d.circle_rays),
+            leg: s.leg.unwrap_or(d.leg),
+            max_repairs: s.max_repairs.unwrap_or(d.max_repairs),
+            max_scale: s
+                .max_scale
+                .unwrap_or(d.max_scale.max(s.scale.unwrap_or(d.scale))),
+            ..d
+        }
+    }
+}
+
+struct Loader<'a> {
+    text: &'a str,
+    path: &'a Path,
+}
+
+impl Loader<'_> {
+    fn err(&self, span: std::ops::Range<usize>, msg: impl Into<String>) -> SceneError {
+        let offset = (span.end > 0).then_some(span.start);
+        SceneError::new(self.path, msg).at(self.text, offset)
+    }
+
+    fn finite(&self, v: &Spanned<f64>, item: &str, field: &str) -> Result<f64, SceneError> {
+        let x = *v.get_ref();
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self
+                .err(v.span(), "must be a finite number")
+                .item(item)
+                .field(field))
+        }
+    }
+
+    fn positive(&self, v: &Spanned<f64>, item: &str, field: &str) -> Result<f64, SceneError> {
+        let x = self.finite(v, item, field)?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self
+                .err(v.span(), "must be positive")
+                .item(item)
+                .field(field))
+        }
+    }
+
+    fn point(
+        &self,
+        v: &Spanned<[f64; 2]>,
+        item: &str,
+        field: &str,
+        s: f64,
+    ) -> Result<Vec2, SceneError> {
+        let [x, y] = *v.get_ref();
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(self
+                .err(v.span(), "must be two finite numbers")
+                .item(item)
+                .field(field));
+        }
+        Ok(Vec2::new(x * s, y * s))
+    }
+
+    fn convert(&self, raw: SceneFile) -> Result<Scene, SceneError> {
+        let units = match raw.units.get_ref().as_str() {
+            "mm" => Units::Millimetres,
+            "m" => Units::Metres,
+            other => {
+                return Err(self
+                    .err(
+                        raw.units.span(),
+                        format!("unknown unit `{other}`: use \"mm\" or \"m\""),
+                    )
+                    .field("units"));
+            }
+        };
+        let s = units.to_si();
+        let duration = self.positive(&raw.duration, "scene", "duration")?;
+        let replan_period = self.positive(&raw.replan_period, "scene", "replan_period")?;
+        let dt = self.positive(&raw.dt, "scene", "dt")?;
+
+        let t = raw.task.get_ref();
+        let item = "[task]";
+        let task = Task {
+            start: self.point(&t.start, item, "start", s)?,
+            start_direction: self
+                .finite(&t.start_direction, item, "start_direction")?
+                .to_radians(),
+            end: self.point(&t.end, item, "end", s)?,
+            end_direction: self
+                .finite(&t.end_direction, item, "end_direction")?
+                .to_radians(),
+            safety_distance: {
+                let v = self.finite(&t.safety_distance, item, "safety_distance")?;
+                if v < 0.0 {
+                    return Err(self
+                        .err(t.safety_distance.span(), "must not be negative")
+                        .item(item)
+                        .field("safety_distance"));
+                }
+                v * s
+            },
+            deploy_speed: match &t.deploy_speed {
+                Some(v) => self.positive(v, item, "deploy_speed")? * s,
+                None => 0.2,
+            },
+        };
+        if task.start == task.end {
+            return Err(self
+                .err(t.end.span(), "must differ from `start`")
+                .item(item)
+                .field("end"));
+        }
+
+        let urdf = raw.robot.get_ref().urdf.get_ref();
+        let base = self.path.parent().unwrap_or(Path::new("."));
+        let robot_urdf = base.join(urdf);
+        if !robot_urdf.is_file() {
+            return Err(self
+                .err(
+                    raw.robot.get_ref().urdf.span(),
+                    format!("no URDF at {}", robot_urdf.display()),
+                )
+                .item("[robot]")
+                .field("urdf"));
+        }
+
+        let planner = match &raw.planner {
+            Some(p) => self.planner(p.get_ref(), s)?,
+            None => PlannerSettings::default(),
+        };
+
+        let mut obstacles: Vec<SceneObstacle> = Vec::with_capacity(raw.obstacles.len());
+        for o in &raw.obstacles {
+            let ob = self.obstacle(o, s, duration)?;
+            if obstacles.iter().any(|x| x.name == ob.name) {
+                return Err(self
+                    .err(o.get_ref().name.span(), "another obstacle has this name")
+                    .item(format!("obstacle `{}`", ob.name))
+                    .field("name"));
+            }
+            obstacles.push(ob);
+        }
+
+        let name = raw.name.clone().unwrap_or_else(|| {
+            self.path
+                .file_stem()
+                .and_then(|x| x.to_str())
+                .unwrap_or("scene")
+                .to_string()
+        });
+        Ok(Scene {
+            name,
+            path: self.path.to_path_buf(),
+            description: raw.description,
+            units,
+            duration,
+            replan_period,
+            dt,
+            task,
+            robot_urdf,
+            planner,
+            obstacles,
+        })
+    }
+
+    fn planner(&self, p: &PlannerDef, s: f64) -> Result<PlannerSettings, SceneError> {
+        let item = "[planner]";
+        let count = |v: &Option<Spanned<i64>>,
+                     field: &str,
+                     min: i64,
+                     max: i64|
+         -> Result<Option<usize>, SceneError> {
+            match v {
+                Some(x) if (min..=max).contains(x.get_ref()) => Ok(Some(*x.get_ref() as usize)),
+                Some(x) => Err(self
+                    .err(x.span(), format!("must be between {min} and {max}"))
+                    .item(item)
+                    .field(field)),
+                None => Ok(None),
+            }
+        };
+        let len = |v: &Option<Spanned<f64>>, field: &str| -> Result<Option<f64>, SceneError> {
+            v.as_ref()
+                .map(|x| self.positive(x, item, field).map(|x| x * s))
+                .transpose()
+        };
+        let scale = match &p.scale {
+            Some(k) => {
+                let v = self.finite(k, item, "scale")?;
+                if v < 1.0 {
+                    return Err(self
+                        .err(k.span(), "the scale coefficient k must be at least 1")
+                        .item(item)
+                        .field("scale"));
+                }
+                Some(v)
+            }
+            None => None,
+        };
+        let max_scale = p
+            .max_scale
+            .as_ref()
+            .map(|k| self.finite(k, item, "max_scale"))
+            .transpose()?;
+        if let (Some(m), Some(k)) = (max_scale, scale.or(Some(1.0)))
+            && m < k
+        {
+            let span = p.max_scale.as_ref().map(|x| x.span()).unwrap_or(0..0);
+            return Err(self
+                .err(span, "must be at least `scale`")
+                .item(item)
+                .field("max_scale"));
+        }
+        let hysteresis = len(&p.side_hysteresis, "side_hysteresis")?.unwrap_or(0.01);
+        let side_policy = match &p.side {
+            None => None,
+            Some(v) => Some(match v.get_ref().as_str() {
+                "opposite_fuzzy_center" => SidePolicy::OppositeFuzzyCenter { hysteresis },
+                "left" => SidePolicy::Fixed { side: Side::Left },
+                "right" => SidePolicy::Fixed { side: Side::Right },
+                other => {
+                    return Err(self
+                        .err(v.span(), format!("unknown side policy `{other}`: use \"opposite_fuzzy_center\", \"left\" or \"right\""))
+                        .item(item)
+                        .field("side"));
+                }
+            }),
+        };
+        Ok(PlannerSettings {
+            scale,
+            order: count(&p.order, "order", 2, 12)?,
+            margin: len(&p.margin, "margin")?,
+            leg: len(&p.leg, "leg")?,
+            circle_rays: count(&p.circle_rays, "circle_rays", 3, 64)?,
+            max_repairs: count(&p.max_repairs, "max_repairs", 0, 100)?,
+            max_scale,
+            side_policy,
+            mid: len(&p.mid_step, "mid_step")?.map(|delta| MidMethod::Stepping { delta }),
+        })
+    }
+
+    fn obstacle(
+        &self,
+        o: &Spanned<ObstacleDef>,
+        s: f64,
+        duration: f64,
+    ) -> Result<SceneObstacle, SceneError> {
+        let def = o.get_ref();
+        let name = def.name.get_ref().clone();
+        let item = format!("obstacle `{name}`");
+        if name.trim().is_empty() {
+            return Err(self
+                .err(def.name.span(), "must not be empty")
+                .item("obstacle")
+                .field("name"));
+        }
+        let shape = self.shape(&def.shape, &item, s)?;
+        let expr = |v: &Spanned<String>, field: &str| {
+            Expression::parse(v.get_ref())
+                .map_err(|m| self.err(v.span(), m).item(item.clone()).field(field))
+        };
+        let motion = MotionLaw {
+            x: expr(&def.x, "x")?,
+            y: expr(&def.y, "y")?,
+            theta: def.theta.as_ref().map(|v| expr(v, "theta")).transpose()?,
+        };
+        // A law undefined somewhere in the span (division by zero, sqrt of a negative) is an error now, not mid-run.
+        let fields: [(&str, &Expression, std::ops::Range<usize>); 3] = [
+            ("x", &motion.x, def.x.span()),
+            ("y", &motion.y, def.y.span()),
+            (
+                "theta",
+                motion.theta.as_ref().unwrap_or(&motion.x),
+                def.theta.as_ref().map_or(def.x.span(), |v| v.span()),
+            ),
+        ];
+        for (field, e, span) in fields {
+            for i in 0..=1000 {
+                let t = duration * i as f64 / 1000.0;
+                let v = e.eval(t);
+                if !v.is_finite() {
+                    return Err(self
+                        .err(
+                            span,
+                            format!("`{}` is not a finite number at t = {t} s", e.text()),
+                        )
+                        .item(item.clone())
+                        .field(field));
+                }
+            }
+        }
+        let height = match &def.height {
+            Some(h) => self.positive(h, &item, "height")? * s,
+            None => 0.1,
+        };
+        Ok(SceneObstacle {
+            name,
+            shape,
+            motion,
+            height,
+        })
+    }
+
+    fn shape(&self, v: &Spanned<ShapeDef>, item: &str, s: f64) -> Result<Shape, SceneError> {
+        let bad = |msg: String| {
+            self.err(v.span(), msg)
+                .item(item.to_string())
+                .field("shape")
+        };
+        let pos = |x: f64, what: &str| -> Result<f64, SceneError> {
+            if x.is_finite() && x > 0.0 {
+                Ok(x * s)
+            } else {
+                Err(bad(format!("`{what}` must be a positive number")))
+            }
+        };
+        Ok(match v.get_ref() {
+            ShapeDef::Circle { radius } => Shape::Circle {
+                radius: pos(*radius, "radius")?,
+            },
+            ShapeDef::Rectangle { width, height } => {
+                Shape::rectangle(pos(*width, "width")?, pos(*height, "height")?)
+            }
+            ShapeDef::Triangle { side } => Shape::triangle(pos(*side, "side")?),
+            ShapeDef::RegularPolygon { sides, radius } => {
+                if !(3..=1000).contains(sides) {
+                    return Err(bad("`sides` must be between 3 and 1000".into()));
+                }
+                Shape::regular_polygon(*sides as usize, pos(*radius, "radius")?)
+            }
+            ShapeDef::Star {
+                points,
+                outer_radius,
+                inner_radius,
+            } => {
+                if !(3..=100).contains(points) {
+                    return Err(bad("`points` must be between 3 and 100".into()));
+                }
+                let (o, i) = (
+                    pos(*outer_radius, "outer_radius")?,
+                    pos(*inner_radius, "inner_radius")?,
+                );
+                if i >= o {
+                    return Err(bad(
+                        "`inner_radius` must be smaller than `outer_radius`".into()
+                    ));
+                }
+                Shape::star(*points as usize, o, i)
+            }
+            ShapeDef::LShape { size, thickness } => {
+                let (a, b) = (pos(*size, "size")?, pos(*thickness, "thickness")?);
+                if b >= a {
+                    return Err(bad("`thickness` must be smaller than `size`".into()));
+                }
+                Shape::l_shape(a, b)
+            }
+            ShapeDef::Polygon {
+                vertices,
+                irregular,
+            } => {
+                if vertices.len() < 3 {
+                    return Err(bad("a polygon needs at least 3 vertices".into()));
+                }
+                if vertices.iter().flatten().any(|x| !x.is_finite()) {
+                    return Err(bad("vertices must be finite numbers".into()));
+                }
+                let pts: Vec<Vec2> = vertices
+                    .iter()
+                    .map(|[x, y]| Vec2::new(x * s, y * s))
+                    .collect();
+                if crate::geometry::shape::signed_area(&pts).abs() <= 0.0 {
+                    return Err(bad("the polygon has no area".into()));
+                }
+                if self_intersects(&pts) {
+                    return Err(bad("the polygon's edges cross each other".into()));
+                }
+                let class = if *irregular {
+                    ShapeClass::Irregular
+                } else {
+                    ShapeClass::Polygon
+                };
+                Shape::polygon(pts, class)
+            }
+        })
+    }
+}
+
+fn self_intersects(p: &[Vec2]) -> bool {
+    let n = p.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            // Adjacent edges share a vertex.
+            if j == i + 1 || (i == 0 && j == n - 1) {
+                continue;
+            }
+            if crate::geometry::distance::segments_intersect(
+                p[i],
+                p[(i + 1) % n],
+                p[j],
+                p[(j + 1) % n],
+            ) {
+                return true;
+            }
+        }
+    }
+    false
+}
