@@ -69,3 +69,58 @@ pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)
 }
+
+/// The item and field of a scene file that contain the byte `offset`, read
+/// from a spanned parse of the text: used to name them in errors that the
+/// typed parser reports by position only (a missing field, an unknown shape).
+pub fn locate(text: &str, offset: usize) -> (Option<String>, Option<String>) {
+    use toml::de::{DeTable, DeValue};
+    let Ok(doc) = DeTable::parse(text) else {
+        return (None, None);
+    };
+    let contains = |span: std::ops::Range<usize>| {
+        span.start <= offset && offset < span.end.max(span.start + 1)
+    };
+    let inner_key = |table: &DeTable<'_>| {
+        table
+            .iter()
+            .find(|(k, v)| contains(v.span()) || contains(k.span()))
+            .map(|(k, _)| k.get_ref().to_string())
+    };
+    for (key, value) in doc.get_ref().iter() {
+        let key_name = key.get_ref().to_string();
+        match value.get_ref() {
+            DeValue::Array(items) if key_name == "obstacles" => {
+                for (i, item) in items.iter().enumerate() {
+                    let DeValue::Table(table) = item.get_ref() else {
+                        continue;
+                    };
+                    // An array-of-tables element spans its keys; take the last one starting before the offset.
+                    let starts_before = item.span().start <= offset;
+                    let next_starts_after =
+                        items.get(i + 1).is_none_or(|n| n.span().start > offset);
+                    if contains(item.span()) || (starts_before && next_starts_after) {
+                        let name =
+                            table
+                                .iter()
+                                .find(|(k, _)| k.get_ref() == "name")
+                                .and_then(|(_, v)| match v.get_ref() {
+                                    DeValue::String(s) => Some(format!("obstacle `{s}`")),
+                                    _ => None,
+                                });
+                        return (
+                            name.or_else(|| Some(format!("obstacle #{}", i + 1))),
+                            inner_key(table),
+                        );
+                    }
+                }
+            }
+            DeValue::Table(table) if contains(value.span()) || contains(key.span()) => {
+                return (Some(format!("[{key_name}]")), inner_key(table));
+            }
+            _ if contains(value.span()) || contains(key.span()) => return (None, Some(key_name)),
+            _ => {}
+        }
+    }
+    (None, None)
+}

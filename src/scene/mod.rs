@@ -172,7 +172,17 @@ impl Scene {
     /// Parse scene text; `path` names the file in errors and anchors relative paths.
     pub fn from_str(text: &str, path: &Path) -> Result<Scene, SceneError> {
         let raw: SceneFile = toml::from_str(text).map_err(|e| {
-            SceneError::new(path, e.message().to_string()).at(text, e.span().map(|s| s.start))
+            let offset = e.span().map(|s| s.start);
+            let mut err =
+                SceneError::new(path, e.message().trim_end().to_string()).at(text, offset);
+            if let Some(offset) = offset {
+                (err.item, err.field) = error::locate(text, offset);
+            }
+            // serde names a missing field only in its message.
+            if let Some(rest) = e.message().strip_prefix("missing field `") {
+                err.field = rest.split('`').next().map(str::to_string);
+            }
+            err
         })?;
         Loader { text, path }.convert(raw)
     }

@@ -1,7 +1,8 @@
 //! Motion laws: an obstacle's reference point and heading as expressions in t,
 //! written as the paper prints them (Eqs. 29-33), e.g.
 //! `x = "50 * (9*sin(π*t/200) + 5)"`. Parsed once at load by exmex; `π` or
-//! `PI`, `sin`, `cos`, `tan`, `exp`, `ln`, `sqrt`, `abs` and `^` are available.
+//! `PI`, `sin`, `cos`, `tan`, `exp`, `ln`, `sqrt`, `abs`, `signum`, `floor`, `min`,
+//! `max` and `^` are available (exmex's float operators).
 
 use exmex::prelude::*;
 
