@@ -7,6 +7,8 @@
 //! joined by revolute joints about z, each link's collision shape a capsule
 //! (or cylinder) along its +x from one joint to the next.
 
+pub mod follow;
 pub mod model;
 
+pub use follow::{ArcLengthPath, BodyTargets, FollowTheLeader};
 pub use model::{JointModel, LinkModel, RobotError, SnakeModel};

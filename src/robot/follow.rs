@@ -1,0 +1,338 @@
+//! Follow-the-leader: the paper's "repeated path method". Every key node of the
+//! deployed body (the joint centres and the tip) lies on the current path,
+//! consecutive nodes a link length apart (chord distance); the part of the
+//! body not yet deployed waits behind the base on the ray opposite d_start.
+//!
+//! Given a path and the tip's arc-length position on it, [`FollowTheLeader`]
+//! places the nodes from the tip backwards and turns them into joint targets:
+//! the feed (the first joint centre's signed distance from x_start along
+//! d_start) and each revolute joint's deflection. Targets beyond a joint's
+//! limits are clamped and reported: the body then leaves the path there, which
+//! the simulation's measured clearance shows.
+
+use super::SnakeModel;
+use crate::geometry::{Vec2, cross};
+use crate::planner::Bezier;
+
+/// A path sampled densely with its cumulative arc length.
+#[derive(Debug, Clone, Default)]
+pub struct ArcLengthPath {
+    points: Vec<Vec2>,
+    /// `s[i]`: arc length from the start to `points[i]`.
+    s: Vec<f64>,
+}
+
+/// Samples per Bezier piece: pieces are at most a few centimetres long, so
+/// the polyline is within micrometres of the curve.
+const SAMPLES_PER_PIECE: usize = 24;
+
+impl ArcLengthPath {
+    pub fn from_pieces(pieces: &[Bezier]) -> Self {
+        let mut points = Vec::with_capacity(pieces.len() * SAMPLES_PER_PIECE + 1);
+        for piece in pieces {
+            let first = usize::from(!points.is_empty());
+            for i in first..=SAMPLES_PER_PIECE {
+                points.push(piece.eval(i as f64 / SAMPLES_PER_PIECE as f64));
+            }
+        }
+        Self::from_points(points)
+    }
+
+    pub fn from_points(points: Vec<Vec2>) -> Self {
+        let mut s = Vec::with_capacity(points.len());
+        let mut acc = 0.0;
+        for (i, p) in points.iter().enumerate() {
+            if i > 0 {
+                acc += (p - points[i - 1]).norm();
+            }
+            s.push(acc);
+        }
+        Self { points, s }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    pub fn length(&self) -> f64 {
+        self.s.last().copied().unwrap_or(0.0)
+    }
+
+    pub fn points(&self) -> &[Vec2] {
+        &self.points
+    }
+
+    /// The point at arc length `s` (clamped to the path).
+    pub fn at(&self, s: f64) -> Vec2 {
+        let i = self.segment_at(s);
+        self.interpolate(i, s)
+    }
+
+    fn segment_at(&self, s: f64) -> usize {
+        let n = self.points.len();
+        if n < 2 {
+            return 0;
+        }
+        self.s.partition_point(|&x| x <= s).clamp(1, n - 1) - 1
+    }
+
+    fn interpolate(&self, i: usize, s: f64) -> Vec2 {
+        if self.points.len() < 2 {
+            return self.points.first().copied().unwrap_or_default();
+        }
+        let (a, b) = (self.points[i], self.points[i + 1]);
+        let len = self.s[i + 1] - self.s[i];
+        let f = if len > 0.0 {
+            ((s - self.s[i]) / len).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        a + (b - a) * f
+    }
+
+    /// The last point before arc length `s` that is `chord` away from `from`
+    /// (searching backwards), with its arc length; `None` when the path's start
+    /// is reached first.
+    pub fn back_chord(&self, s: f64, from: Vec2, chord: f64) -> Option<(f64, Vec2)> {
+        if self.points.len() < 2 {
+            return None;
+        }
+        let mut i = self.segment_at(s);
+        let mut hi = (s, self.interpolate(i, s));
+        loop {
+            let lo = (self.s[i], self.points[i]);
+            if (lo.1 - from).norm() >= chord {
+                // The distance to `from` crosses `chord` on [lo, hi]: solve |a + (b - a) f - from| = chord.
+                let (a, b) = (lo.1, hi.1);
+                let d = a - b;
+                let e = b - from;
+                let (qa, qb, qc) = (
+                    d.norm_squared(),
+                    2.0 * d.dot(&e),
+                    e.norm_squared() - chord * chord,
+                );
+                let f = if qa > 0.0 {
+                    ((-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let p = b + d * f;
+                return Some((hi.0 + (lo.0 - hi.0) * f, p));
+            }
+            if i == 0 {
+                return None;
+            }
+            hi = lo;
+            i -= 1;
+        }
+    }
+}
+
+/// Joint targets for one body pose.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BodyTargets {
+    /// Key nodes from the base joint to the tip (the paper's d1..dN+1), as placed on the path.
+    pub nodes: Vec<Vec2>,
+    /// Feed joint position (m).
+    pub feed: f64,
+    /// Revolute joint targets (rad), clamped to the limits.
+    pub joints: Vec<f64>,
+    /// Largest deflection the path asked of a joint before clamping (rad).
+    pub largest_deflection: f64,
+    /// Joints whose target was clamped.
+    pub clamped: usize,
+}
+
+/// The mapping from a path to the snake's joint targets.
+#[derive(Debug, Clone)]
+pub struct FollowTheLeader {
+    lengths: Vec<f64>,
+    limits: Vec<(f64, f64)>,
+    feed_limits: (f64, f64),
+    start: Vec2,
+    direction: Vec2,
+}
+
+impl FollowTheLeader {
+    /// For `robot` with its base at `start`, feeding along `direction` (unit).
+    pub fn new(robot: &SnakeModel, start: Vec2, direction: Vec2) -> Self {
+        Self {
+            lengths: robot.links.iter().map(|l| l.length).collect(),
+            limits: robot.joints.iter().map(|j| (j.lower, j.upper)).collect(),
+            feed_limits: (robot.feed.lower, robot.feed.upper),
+            start,
+            direction,
+        }
+    }
+
+    /// Nodes and joint targets with the tip at arc length `s_tip` of `path`.
+    pub fn targets(&self, path: &ArcLengthPath, s_tip: f64) -> BodyTargets {
+        let n = self.lengths.len();
+        let mut nodes = vec![Vec2::zeros(); n + 1];
+        let s_tip = s_tip.clamp(0.0, path.length());
+        let mut at = (
+            s_tip,
+            if path.is_empty() {
+                self.start
+            } else {
+                path.at(s_tip)
+            },
+        );
+        nodes[n] = at.1;
+        let mut on_path = !path.is_empty();
+        for k in (0..n).rev() {
+            let chord = self.lengths[k];
+            let from = nodes[k + 1];
+            let next = if on_path {
+                path.back_chord(at.0, from, chord)
+            } else {
+                None
+            };
+            nodes[k] = match next {
+                Some((s, p)) => {
+                    at = (s, p);
+                    p
+                }
+                None => {
+                    on_path = false;
+                    self.behind_start(from, chord)
+                }
+            };
+        }
+        let mut joints = Vec::with_capacity(n);
+        let mut largest: f64 = 0.0;
+        let mut clamped = 0;
+        let mut heading = self.direction;
+        for k in 0..n {
+            let link = nodes[k + 1] - nodes[k];
+            let link = if link.norm() > 0.0 {
+                link.normalize()
+            } else {
+                heading
+            };
+            let angle = cross(heading, link).atan2(heading.dot(&link));
+            largest = largest.max(angle.abs());
+            let (lo, hi) = self.limits[k];
+            let target = angle.clamp(lo, hi);
+            clamped += usize::from(target != angle);
+            joints.push(target);
+            heading = link;
+        }
+        let feed = (nodes[0] - self.start)
+            .dot(&self.direction)
+            .clamp(self.feed_limits.0, self.feed_limits.1);
+        BodyTargets {
+            nodes,
+            feed,
+            joints,
+            largest_deflection: largest,
+            clamped,
+        }
+    }
+
+    /// The point on the ray behind x_start (x_start - d sigma, sigma >= 0) at distance `chord` from `from`.
+    fn behind_start(&self, from: Vec2, chord: f64) -> Vec2 {
+        let e = self.start - from;
+        let b = -2.0 * e.dot(&self.direction);
+        let c = e.norm_squared() - chord * chord;
+        let sigma = ((-b + (b * b - 4.0 * c).max(0.0).sqrt()) / 2.0).max(0.0);
+        self.start - self.direction * sigma
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn arc(radius: f64, turn: f64) -> ArcLengthPath {
+        let pts = (0..=2000)
+            .map(|i| {
+                let a = turn * i as f64 / 2000.0;
+                Vec2::new(radius * a.sin(), radius * (1.0 - a.cos()))
+            })
+            .collect();
+        ArcLengthPath::from_points(pts)
+    }
+
+    fn robot(links: usize, length: f64, limit: f64) -> SnakeModel {
+        use super::super::{JointModel, LinkModel};
+        SnakeModel {
+            name: "test".into(),
+            path: "test.urdf".into(),
+            feed: JointModel {
+                name: "feed".into(),
+                lower: -10.0,
+                upper: 10.0,
+                effort: 1.0,
+                velocity: 1.0,
+            },
+            links: (0..links)
+                .map(|i| LinkModel {
+                    name: format!("l{i}"),
+                    length,
+                    radius: 0.02,
+                    mass: 0.1,
+                })
+                .collect(),
+            joints: (0..links)
+                .map(|i| JointModel {
+                    name: format!("j{i}"),
+                    lower: -limit,
+                    upper: limit,
+                    effort: 1.0,
+                    velocity: 1.0,
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn nodes_on_an_arc_are_a_chord_apart_and_deflect_evenly() {
+        let (r, l) = (0.5, 0.05);
+        let path = arc(r, 1.5);
+        let snake = robot(10, l, 1.0);
+        let f = FollowTheLeader::new(&snake, Vec2::zeros(), Vec2::new(1.0, 0.0));
+        let t = f.targets(&path, path.length());
+        for w in t.nodes.windows(2) {
+            assert!(((w[1] - w[0]).norm() - l).abs() < 1e-9);
+        }
+        for p in &t.nodes {
+            assert!(
+                ((p - Vec2::new(0.0, r)).norm() - r).abs() < 1e-6,
+                "node off the arc"
+            );
+        }
+        // Between chords on a circle of radius r the deflection is 2 asin(l / 2r).
+        let expected = 2.0 * (l / (2.0 * r)).asin();
+        for q in &t.joints[1..] {
+            assert!((q - expected).abs() < 1e-5, "{q} vs {expected}");
+        }
+        assert_eq!(t.clamped, 0);
+    }
+
+    #[test]
+    fn undeployed_links_wait_behind_the_base() {
+        let path = arc(0.5, 1.0);
+        let snake = robot(10, 0.05, 1.0);
+        let f = FollowTheLeader::new(&snake, Vec2::zeros(), Vec2::new(1.0, 0.0));
+        let t = f.targets(&path, 0.12);
+        assert!(t.feed < 0.0, "the first joint is behind x_start");
+        let behind = t.nodes.iter().filter(|p| p.x < -1e-12).count();
+        assert!(behind >= 7);
+        for p in t.nodes.iter().filter(|p| p.x < -1e-12) {
+            assert!(p.y.abs() < 1e-12, "waiting nodes lie on the ray");
+        }
+        assert!((t.feed - t.nodes[0].x).abs() < 1e-12);
+    }
+
+    #[test]
+    fn deflections_beyond_the_limit_are_clamped_and_reported() {
+        let path = arc(0.04, 3.0);
+        let snake = robot(6, 0.05, 0.5);
+        let f = FollowTheLeader::new(&snake, Vec2::zeros(), Vec2::new(1.0, 0.0));
+        let t = f.targets(&path, path.length());
+        assert!(t.clamped > 0);
+        assert!(t.largest_deflection > 0.5);
+        assert!(t.joints.iter().all(|q| q.abs() <= 0.5 + 1e-12));
+    }
+}
