@@ -26,3 +26,4 @@ pub mod geometry;
 pub mod planner;
 pub mod robot;
 pub mod scene;
+pub mod sim;

@@ -1,0 +1,9 @@
+//! The simulation: a rapier3d world with the snake and the obstacles, the
+//! controller that replans and drives the motors, and the measurements.
+//! The simulation knows the planner through one interface,
+//! [`controller::PathPlanner`].
+
+pub mod prism;
+pub mod world;
+
+pub use world::{SimError, SimWorld};
