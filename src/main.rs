@@ -8,6 +8,8 @@ use clap::{Parser, Subcommand};
 use gtvp::planner::GtvpPlanner;
 use gtvp::robot::SnakeModel;
 use gtvp::scene::{self, Scene};
+use gtvp::sim::run::{Observer, RunOptions, StepView};
+use std::path::PathBuf;
 
 #[derive(Parser)]
 #[command(
@@ -36,6 +38,36 @@ enum Command {
         #[arg(long)]
         robot: Option<std::path::PathBuf>,
     },
+    /// Simulate a scene: the snake follows the replanned path among the moving obstacles.
+    Scene {
+        /// Scene name (scenes/NAME.toml) or path.
+        scene: String,
+        /// Simulated span (s); the scene's by default.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Physics step (s).
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Replan period (s); at most dt replans every step.
+        #[arg(long)]
+        replan_period: Option<f64>,
+        /// Robot URDF instead of the scene's.
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        /// Write the summary as JSON.
+        #[arg(long)]
+        summary: Option<PathBuf>,
+        /// Write one JSON object per physics step.
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// Exit non-zero if the clearance fell below the safety distance, a contact
+        /// happened, a joint left its limits or a replan was infeasible.
+        #[arg(long)]
+        check: bool,
+        /// No progress bar and no table.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// List the scenes.
     Scenes,
 }
@@ -58,6 +90,25 @@ fn run(cli: Cli) -> Result<ExitCode> {
             json,
             robot,
         } => plan(&scene, at, json, robot),
+        Command::Scene {
+            scene,
+            duration,
+            dt,
+            replan_period,
+            robot,
+            summary,
+            trace,
+            check,
+            quiet,
+        } => {
+            let options = RunOptions {
+                duration,
+                dt,
+                replan_period,
+                robot,
+            };
+            simulate(&scene, &options, summary, trace, check, quiet)
+        }
         Command::Scenes => {
             for (name, path) in scene::list() {
                 let line = match Scene::load(&path.display().to_string()) {
@@ -143,4 +194,94 @@ fn plan(scene: &str, at: f64, json: bool, robot: Option<std::path::PathBuf>) -> 
     } else {
         ExitCode::from(2)
     })
+}
+
+/// A progress bar over simulated time, for runs longer than a second of wall time.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    started: std::time::Instant,
+    total: u64,
+}
+
+impl Observer for Progress {
+    fn on_step(&mut self, v: &StepView<'_>) {
+        if self.bar.is_none() && self.started.elapsed().as_secs_f64() > 1.0 {
+            let bar = indicatif::ProgressBar::new(self.total);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} steps  t = {msg} s  eta {eta}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            self.bar = Some(bar);
+        }
+        if let Some(bar) = &self.bar
+            && v.step.is_multiple_of(30)
+        {
+            bar.set_position(v.step as u64);
+            bar.set_message(format!("{:.1}", v.t));
+        }
+    }
+}
+
+fn simulate(
+    name: &str,
+    options: &RunOptions,
+    summary: Option<PathBuf>,
+    trace: Option<PathBuf>,
+    check: bool,
+    quiet: bool,
+) -> Result<ExitCode> {
+    let scene = Scene::load(name)?;
+    let total = (options.duration.unwrap_or(scene.duration) / options.dt.unwrap_or(scene.dt))
+        .round() as u64;
+    let mut progress = Progress {
+        bar: None,
+        started: std::time::Instant::now(),
+        total,
+    };
+    let mut writer = match &trace {
+        Some(p) => {
+            let f = std::fs::File::create(p)
+                .with_context(|| format!("cannot create the trace file {}", p.display()))?;
+            Some(gtvp::export::trace::TraceWriter::new(
+                std::io::BufWriter::new(f),
+            ))
+        }
+        None => None,
+    };
+    let result = {
+        let mut observers: Vec<&mut dyn Observer> = Vec::new();
+        if !quiet {
+            observers.push(&mut progress);
+        }
+        if let Some(w) = writer.as_mut() {
+            observers.push(w);
+        }
+        gtvp::sim::run::run(&scene, options, &mut observers)
+    };
+    if let Some(bar) = progress.bar.take() {
+        bar.finish_and_clear();
+    }
+    let s = result?;
+    if let (Some(w), Some(p)) = (writer, &trace) {
+        w.finish()
+            .with_context(|| format!("cannot write the trace file {}", p.display()))?;
+    }
+    if let Some(p) = &summary {
+        let json = gtvp::export::summary::summary_json(&s, &scene);
+        std::fs::write(p, serde_json::to_string_pretty(&json)?)
+            .with_context(|| format!("cannot write {}", p.display()))?;
+    }
+    if !quiet {
+        println!("{}", gtvp::export::summary::summary_table(&s, &scene));
+    }
+    let failures = s.check_failures();
+    if check && !failures.is_empty() {
+        for f in &failures {
+            eprintln!("check failed: {f}");
+        }
+        return Ok(ExitCode::from(3));
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -159,9 +159,12 @@ fn missing_and_broken_urdf() {
     );
 
     let good = std::fs::read_to_string(project().join("robots/snake.urdf")).expect("urdf");
-    let first = good.find("lower=\"-1.047198\"").expect("a revolute limit");
+    // The first revolute joint's lower limit (after the feed's).
+    let joint1 = good.find("<joint name=\"joint1\"").expect("joint1");
+    let at = joint1 + good[joint1..].find("lower=\"").expect("a revolute limit") + "lower=\"".len();
+    let end = at + good[at..].find('"').expect("closing quote");
     let mut broken = good.clone();
-    broken.replace_range(first..first + "lower=\"-1.047198\"".len(), "lower=\"2.0\"");
+    broken.replace_range(at..end, "2.0");
     let urdf = tmp("inverted_limit.urdf", &broken);
     let e = fails(&[
         "plan",

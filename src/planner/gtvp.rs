@@ -65,7 +65,14 @@ impl GtvpPlanner {
 
     /// Plan at one instant: a certified path, or an explicit refusal.
     pub fn plan(&mut self, problem: &PlanningProblem) -> Plan {
-        let p = self.params.clone();
+        self.plan_with_extra_margin(problem, 0.0)
+    }
+
+    /// Plan with the margin raised by `extra` (m) for this call: for a caller
+    /// that finds the body it places on a path too close to an obstacle.
+    pub fn plan_with_extra_margin(&mut self, problem: &PlanningProblem, extra: f64) -> Plan {
+        let mut p = self.params.clone();
+        p.margin += extra.max(0.0);
         let Some(line) = LineFrame::new(problem.start, problem.end) else {
             return self.refuse(problem, vec![], "x_start and x_end coincide".into(), 0.0);
         };
@@ -181,7 +188,10 @@ impl GtvpPlanner {
                     PlanStatus::Repaired
                 };
                 let reports = reports(problem, &line, &intervals, &groups, &bounds, &sides);
-                return self.finish(status, pieces, spline.control, reports, repairs, clearance);
+                let mut plan =
+                    self.finish(status, pieces, spline.control, reports, repairs, clearance);
+                plan.margin = p.margin;
+                return plan;
             }
             if iteration == p.max_repairs {
                 let blocking: Vec<String> = violators

@@ -22,9 +22,9 @@ pub struct ArcLengthPath {
     s: Vec<f64>,
 }
 
-/// Samples per Bezier piece: pieces are at most a few centimetres long, so
-/// the polyline is within micrometres of the curve.
-const SAMPLES_PER_PIECE: usize = 24;
+/// Samples per Bezier piece: pieces are about 10 cm long at most, so at a
+/// radius of curvature of 50 mm the polyline stays within 0.1 mm of the curve.
+const SAMPLES_PER_PIECE: usize = 12;
 
 impl ArcLengthPath {
     pub fn from_pieces(pieces: &[Bezier]) -> Self {
@@ -141,6 +141,9 @@ pub struct BodyTargets {
     pub largest_deflection: f64,
     /// Joints whose target was clamped.
     pub clamped: usize,
+    /// The key nodes where the clamped targets put them (forward kinematics
+    /// from the feed): equal to `nodes` unless a joint was clamped.
+    pub realized: Vec<Vec2>,
 }
 
 /// The mapping from a path to the snake's joint targets.
@@ -221,12 +224,22 @@ impl FollowTheLeader {
         let feed = (nodes[0] - self.start)
             .dot(&self.direction)
             .clamp(self.feed_limits.0, self.feed_limits.1);
+        let mut realized = Vec::with_capacity(n + 1);
+        let mut p = self.start + self.direction * feed;
+        let mut angle = self.direction.y.atan2(self.direction.x);
+        realized.push(p);
+        for (q, l) in joints.iter().zip(&self.lengths) {
+            angle += q;
+            p += Vec2::new(angle.cos(), angle.sin()) * *l;
+            realized.push(p);
+        }
         BodyTargets {
             nodes,
             feed,
             joints,
             largest_deflection: largest,
             clamped,
+            realized,
         }
     }
 
@@ -300,6 +313,15 @@ mod tests {
             assert!(
                 ((p - Vec2::new(0.0, r)).norm() - r).abs() < 1e-6,
                 "node off the arc"
+            );
+        }
+        // With the base on the feed ray, forward kinematics reproduces the nodes.
+        let back = f.targets(&path, 0.4);
+        assert!(back.feed < 0.0);
+        for (a, b) in back.nodes.iter().zip(&back.realized) {
+            assert!(
+                (a - b).norm() < 1e-9,
+                "forward kinematics reproduces the nodes"
             );
         }
         // Between chords on a circle of radius r the deflection is 2 asin(l / 2r).

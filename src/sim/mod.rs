@@ -3,7 +3,10 @@
 //! The simulation knows the planner through one interface,
 //! [`controller::PathPlanner`].
 
+pub mod controller;
+pub mod measure;
 pub mod prism;
+pub mod run;
 pub mod world;
 
 pub use world::{SimError, SimWorld};

@@ -14,10 +14,9 @@ pub fn prism(shape: &Shape, height: f64) -> Option<ColliderBuilder> {
     let h = (height / 2.0) as Real;
     match shape {
         // rapier's cylinders run along y: turn it onto z.
-        Shape::Circle { radius } => Some(
-            ColliderBuilder::cylinder(h, *radius as Real)
-                .position(Pose::from_rotation(Rotation::from_rotation_x(std::f32::consts::FRAC_PI_2))),
-        ),
+        Shape::Circle { radius } => Some(ColliderBuilder::cylinder(h, *radius as Real).position(
+            Pose::from_rotation(Rotation::from_rotation_x(std::f32::consts::FRAC_PI_2)),
+        )),
         Shape::Polygon { vertices, .. } => {
             if is_convex(vertices) {
                 ColliderBuilder::convex_hull(&extrude(vertices, h))
@@ -36,7 +35,12 @@ pub fn prism(shape: &Shape, height: f64) -> Option<ColliderBuilder> {
 fn extrude(vertices: &[Vec2], h: Real) -> Vec<Vector> {
     vertices
         .iter()
-        .flat_map(|v| [Vector::new(v.x as Real, v.y as Real, -h), Vector::new(v.x as Real, v.y as Real, h)])
+        .flat_map(|v| {
+            [
+                Vector::new(v.x as Real, v.y as Real, -h),
+                Vector::new(v.x as Real, v.y as Real, h),
+            ]
+        })
         .collect()
 }
 
@@ -56,7 +60,11 @@ pub fn triangulate(vertices: &[Vec2]) -> Vec<[Vec2; 3]> {
         guard += 1;
         let n = idx.len();
         let ear = (0..n).find(|&i| {
-            let (a, b, c) = (vertices[idx[(i + n - 1) % n]], vertices[idx[i]], vertices[idx[(i + 1) % n]]);
+            let (a, b, c) = (
+                vertices[idx[(i + n - 1) % n]],
+                vertices[idx[i]],
+                vertices[idx[(i + 1) % n]],
+            );
             cross(b - a, c - b) > 0.0
                 && idx
                     .iter()
@@ -65,7 +73,11 @@ pub fn triangulate(vertices: &[Vec2]) -> Vec<[Vec2; 3]> {
         });
         let Some(i) = ear else { break };
         let n = idx.len();
-        out.push([vertices[idx[(i + n - 1) % n]], vertices[idx[i]], vertices[idx[(i + 1) % n]]]);
+        out.push([
+            vertices[idx[(i + n - 1) % n]],
+            vertices[idx[i]],
+            vertices[idx[(i + 1) % n]],
+        ]);
         idx.remove(i);
     }
     if idx.len() == 3 {
@@ -85,7 +97,9 @@ mod tests {
     #[test]
     fn star_and_l_triangulate_into_their_area() {
         for shape in [Shape::star(5, 0.15, 0.057295), Shape::l_shape(0.2, 0.08)] {
-            let Shape::Polygon { vertices, .. } = &shape else { panic!() };
+            let Shape::Polygon { vertices, .. } = &shape else {
+                panic!()
+            };
             assert!(!is_convex(vertices));
             let tris = triangulate(vertices);
             assert_eq!(tris.len(), vertices.len() - 2);

@@ -24,10 +24,16 @@ pub enum SimError {
     #[error("{path}: rapier3d-urdf cannot load it: {message}")]
     Urdf { path: String, message: String },
     #[error("{path}: URDF {what} `{name}` was not created by rapier3d-urdf")]
-    Missing { path: String, what: &'static str, name: String },
+    Missing {
+        path: String,
+        what: &'static str,
+        name: String,
+    },
     #[error("obstacle `{0}`: its shape cannot be made into a collider")]
     Obstacle(String),
-    #[error("rapier quarantined {bodies} bodies at t = {t:.3} s (non-finite state); the run was stopped")]
+    #[error(
+        "rapier quarantined {bodies} bodies at t = {t:.3} s (non-finite state); the run was stopped"
+    )]
     Quarantine { t: f64, bodies: usize },
     #[error("rapier panicked at t = {t:.3} s: {message}")]
     Panic { t: f64, message: String },
@@ -45,7 +51,10 @@ pub fn from_glam(v: Vector) -> Vec2 {
 
 /// The planar pose `p` as a rapier pose at z = 0.
 pub fn pose_to_glam(p: &Pose2) -> Pose {
-    Pose::from_parts(to_glam(p.translation), Rotation::from_rotation_z(p.angle as Real))
+    Pose::from_parts(
+        to_glam(p.translation),
+        Rotation::from_rotation_z(p.angle as Real),
+    )
 }
 
 /// One link of the snake in the world.
@@ -74,7 +83,8 @@ pub struct ObstacleBody {
     pub collider: ColliderHandle,
 }
 
-/// Motor gains (per unit of generalized coordinate).
+/// Joint drive gains: the implicit spring's stiffness (N m/rad or N/m) and
+/// the motor's damping (acceleration-based, per unit of generalized velocity).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MotorGains {
     pub stiffness: f64,
@@ -100,6 +110,10 @@ impl SimWorld {
         // The snake moves in the horizontal plane; gravity acts along -z, which the revolute joints carry.
         physics.gravity = Vector::new(0.0, 0.0, -9.81);
         physics.integration_parameters.dt = scene.dt as Real;
+        // rapier rebuilds a multibody's dense mass matrix on every solver
+        // iteration (cubic in the joint count); one iteration with stiff
+        // implicit motors tracks as well as four and costs a quarter.
+        physics.integration_parameters.num_solver_iterations = 1;
 
         let base = Pose2::new(scene.task.start, scene.task.start_direction);
         let options = UrdfLoaderOptions {
@@ -108,11 +122,21 @@ impl SimWorld {
             shift: pose_to_glam(&base),
             ..Default::default()
         };
-        let (urdf_robot, raw) = UrdfRobot::from_file(urdf, options, None)
-            .map_err(|e| SimError::Urdf { path: path.clone(), message: format!("{e:#}") })?;
-        let link_names: Vec<String> = urdf_robot.links.iter().map(|l| raw.links[l.urdf_link_index].name.clone()).collect();
-        let joint_names: Vec<String> =
-            urdf_robot.joints.iter().map(|j| raw.joints[j.source_urdf_joint_index()].name.clone()).collect();
+        let (urdf_robot, raw) =
+            UrdfRobot::from_file(urdf, options, None).map_err(|e| SimError::Urdf {
+                path: path.clone(),
+                message: format!("{e:#}"),
+            })?;
+        let link_names: Vec<String> = urdf_robot
+            .links
+            .iter()
+            .map(|l| raw.links[l.urdf_link_index].name.clone())
+            .collect();
+        let joint_names: Vec<String> = urdf_robot
+            .joints
+            .iter()
+            .map(|j| raw.joints[j.source_urdf_joint_index()].name.clone())
+            .collect();
         let handles = urdf_robot.insert_using_multibody_joints(
             &mut physics.bodies,
             &mut physics.colliders,
@@ -120,18 +144,52 @@ impl SimWorld {
             UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
         );
 
-        let missing = |what, name: &str| SimError::Missing { path: path.clone(), what, name: name.to_string() };
+        let missing = |what, name: &str| SimError::Missing {
+            path: path.clone(),
+            what,
+            name: name.to_string(),
+        };
+        // A resting multibody falls asleep, and new motor targets do not wake it:
+        // the snake must stay awake to follow a path that changes under it.
+        for h in &handles.links {
+            if let Some(rb) = physics.bodies.get_mut(h.body) {
+                *rb.activation_mut() = RigidBodyActivation::cannot_sleep();
+            }
+        }
         let mut links = Vec::with_capacity(robot.links.len());
         for l in &robot.links {
-            let i = link_names.iter().position(|n| n == &l.name).ok_or_else(|| missing("link", &l.name))?;
+            let i = link_names
+                .iter()
+                .position(|n| n == &l.name)
+                .ok_or_else(|| missing("link", &l.name))?;
             let h = &handles.links[i];
-            let collider = h.colliders.first().map(|c| c.handle).ok_or_else(|| missing("collision of link", &l.name))?;
-            links.push(LinkBody { name: l.name.clone(), body: h.body, collider, length: l.length, radius: l.radius });
+            let collider = h
+                .colliders
+                .first()
+                .map(|c| c.handle)
+                .ok_or_else(|| missing("collision of link", &l.name))?;
+            links.push(LinkBody {
+                name: l.name.clone(),
+                body: h.body,
+                collider,
+                length: l.length,
+                radius: l.radius,
+            });
         }
         let joint = |name: &str, axis: JointAxis, max_force: f64| -> Result<JointBody, SimError> {
-            let i = joint_names.iter().position(|n| n == name).ok_or_else(|| missing("joint", name))?;
-            let handle = handles.joints[i].joint.ok_or_else(|| missing("multibody joint", name))?;
-            Ok(JointBody { name: name.to_string(), handle, axis, max_force })
+            let i = joint_names
+                .iter()
+                .position(|n| n == name)
+                .ok_or_else(|| missing("joint", name))?;
+            let handle = handles.joints[i]
+                .joint
+                .ok_or_else(|| missing("multibody joint", name))?;
+            Ok(JointBody {
+                name: name.to_string(),
+                handle,
+                axis,
+                max_force,
+            })
         };
         let feed = joint(&robot.feed.name, JointAxis::LinX, robot.feed.effort)?;
         let joints = robot
@@ -143,10 +201,19 @@ impl SimWorld {
         let mut obstacles = Vec::with_capacity(scene.obstacles.len());
         for o in &scene.obstacles {
             let pose = pose_to_glam(&scene.pose_at(o, 0.0));
-            let body = physics.bodies.insert(RigidBodyBuilder::kinematic_position_based().pose(pose));
-            let builder = prism(&o.shape, o.height).ok_or_else(|| SimError::Obstacle(o.name.clone()))?;
-            let collider = physics.colliders.insert_with_parent(builder, body, &mut physics.bodies);
-            obstacles.push(ObstacleBody { name: o.name.clone(), body, collider });
+            let body = physics
+                .bodies
+                .insert(RigidBodyBuilder::kinematic_position_based().pose(pose));
+            let builder =
+                prism(&o.shape, o.height).ok_or_else(|| SimError::Obstacle(o.name.clone()))?;
+            let collider = physics
+                .colliders
+                .insert_with_parent(builder, body, &mut physics.bodies);
+            obstacles.push(ObstacleBody {
+                name: o.name.clone(),
+                body,
+                collider,
+            });
         }
 
         let mut world = Self {
@@ -155,8 +222,17 @@ impl SimWorld {
             feed,
             joints,
             obstacles,
-            gains: MotorGains { stiffness: 2.0e3, damping: 1.0e2 },
-            feed_gains: MotorGains { stiffness: 2.0e4, damping: 1.0e3 },
+            // Springs of 1e4 N m/rad and 1e6 N/m reach the default URDF efforts
+            // (50 N m, 500 N) at 5 mrad and 0.5 mm of error; measured tracking on
+            // the shipped scenes stays below that.
+            gains: MotorGains {
+                stiffness: 1.0e4,
+                damping: 1.0e2,
+            },
+            feed_gains: MotorGains {
+                stiffness: 1.0e6,
+                damping: 1.0e3,
+            },
         };
         world.set_feed_coordinate(-robot.body_length());
         Ok(world)
@@ -166,17 +242,21 @@ impl SimWorld {
     fn set_feed_coordinate(&mut self, q: f64) {
         let current = self.joint_position(&self.feed.clone());
         if let Some((mb, link)) = self.physics.multibody_joints.get_mut(self.feed.handle) {
-            let mut disp = vec![0.0 as Real; mb.ndofs()];
+            let mut disp: Vec<Real> = vec![0.0; mb.ndofs()];
             if let Some(l) = mb.link(link) {
                 disp[l.assembly_id()] = (q - current) as Real;
             }
             mb.apply_displacements(&disp);
-            mb.forward_kinematics(&self.physics.bodies, false);
+            // Take the root pose from its body: it carries the URDF loader's shift to x_start and d_start.
+            mb.forward_kinematics(&self.physics.bodies, true);
             mb.update_rigid_bodies(&mut self.physics.bodies, false);
         }
         // Colliders follow their bodies at the next step; place them now for the first measurement.
         for l in &self.links {
-            if let (Some(b), Some(c)) = (self.physics.bodies.get(l.body), self.physics.colliders.get(l.collider)) {
+            if let (Some(b), Some(c)) = (
+                self.physics.bodies.get(l.body),
+                self.physics.colliders.get(l.collider),
+            ) {
                 let pose = *b.position() * *c.position_wrt_parent().unwrap_or(&Pose::IDENTITY);
                 if let Some(c) = self.physics.colliders.get_mut(l.collider) {
                     c.set_position(pose);
@@ -187,8 +267,12 @@ impl SimWorld {
 
     /// The current generalized coordinate of `joint` (m or rad).
     pub fn joint_position(&self, joint: &JointBody) -> f64 {
-        let Some((mb, link)) = self.physics.multibody_joints.get(joint.handle) else { return f64::NAN };
-        let Some(l) = mb.link(link) else { return f64::NAN };
+        let Some((mb, link)) = self.physics.multibody_joints.get(joint.handle) else {
+            return f64::NAN;
+        };
+        let Some(l) = mb.link(link) else {
+            return f64::NAN;
+        };
         let c = l.joint().coords();
         let i = match joint.axis {
             JointAxis::LinX => 0,
@@ -197,15 +281,36 @@ impl SimWorld {
         c[i] as f64
     }
 
-    /// Set a joint's motor target and target velocity; the force stays within the URDF's effort.
+    /// Drive a joint (0: the feed, i: revolute joint i) to `target` at `velocity`.
+    ///
+    /// Position tracking is rapier's implicit joint spring (stable at any
+    /// stiffness, coupled exactly through the multibody's mass matrix), with its
+    /// rest at the target; the joint's motor adds the velocity feed-forward and
+    /// damping, its force limited to the URDF's effort.
     pub fn drive(&mut self, which: usize, target: f64, velocity: f64) {
-        let (joint, gains) = if which == 0 { (&self.feed, self.feed_gains) } else { (&self.joints[which - 1], self.gains) };
+        let (joint, gains) = if which == 0 {
+            (&self.feed, self.feed_gains)
+        } else {
+            (&self.joints[which - 1], self.gains)
+        };
+        let spring_axis = match joint.axis {
+            JointAxis::LinX => 0,
+            _ => 3,
+        };
         if let Some((mb, link)) = self.physics.multibody_joints.get_mut(joint.handle)
             && let Some(l) = mb.link_mut(link)
         {
             l.joint
+                .set_spring(spring_axis, gains.stiffness as Real, target as Real);
+            l.joint
                 .data
-                .set_motor(joint.axis, target as Real, velocity as Real, gains.stiffness as Real, gains.damping as Real)
+                .set_motor(
+                    joint.axis,
+                    target as Real,
+                    velocity as Real,
+                    0.0,
+                    gains.damping as Real,
+                )
                 .set_motor_max_force(joint.axis, joint.max_force as Real);
         }
     }
@@ -232,14 +337,31 @@ impl SimWorld {
         })?;
         let q = self.physics.quarantine();
         if !q.is_empty() {
-            return Err(SimError::Quarantine { t, bodies: q.bodies().len() });
+            return Err(SimError::Quarantine {
+                t,
+                bodies: q.bodies().len(),
+            });
         }
         Ok(())
     }
 
     /// World pose of a collider.
     pub fn collider_pose(&self, h: ColliderHandle) -> Option<(&Pose, &dyn parry3d::shape::Shape)> {
-        self.physics.colliders.get(h).map(|c| (c.position(), c.shape() as &dyn parry3d::shape::Shape))
+        self.physics
+            .colliders
+            .get(h)
+            .map(|c| (c.position(), c.shape() as &dyn parry3d::shape::Shape))
+    }
+
+    /// A body's pose in the plane (translation and rotation about z).
+    pub fn body_pose(&self, h: RigidBodyHandle) -> Option<Pose2> {
+        let rb = self.physics.bodies.get(h)?;
+        let p = rb.position();
+        let (axis, angle) = p.rotation.to_axis_angle();
+        Some(Pose2::new(
+            from_glam(p.translation),
+            (axis.z.signum() * angle) as f64,
+        ))
     }
 
     /// The axis end points (a, b) of a link's capsule in the plane.
