@@ -212,3 +212,66 @@ fn bad_cli_flags() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("invalid value 'soon' for '--at <AT>'"));
 }
+
+#[test]
+fn bad_scene_flags_and_robots_for_a_run() {
+    for (flag, value) in [
+        ("--dt", "-0.01"),
+        ("--duration", "0"),
+        ("--replan-period", "nan"),
+    ] {
+        let e = fails(&["scene", "rectangle", "--quiet", &format!("{flag}={value}")]);
+        assert!(
+            e.contains(&format!("{flag} ")) && e.contains("must be a positive number of seconds"),
+            "{e}"
+        );
+    }
+    // A robot that is not a snake: the feed joint turns.
+    let good = std::fs::read_to_string(project().join("robots/snake.urdf")).expect("urdf");
+    let urdf = tmp(
+        "turning_feed.urdf",
+        &good.replacen("type=\"prismatic\"", "type=\"revolute\"", 1),
+    );
+    let e = fails(&[
+        "scene",
+        "rectangle",
+        "--quiet",
+        "--robot",
+        urdf.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        e.contains(
+            "turning_feed.urdf: joint `feed`: the first joint must be the prismatic feed joint"
+        ),
+        "{e}"
+    );
+    // A link without a collision capsule.
+    let start = good.find("<collision>").expect("a collision");
+    let end = good[start..].find("</collision>").expect("its end") + start + "</collision>".len();
+    let mut bare = good.clone();
+    bare.replace_range(start..end, "");
+    let urdf = tmp("bare_link.urdf", &bare);
+    let e = fails(&[
+        "scene",
+        "rectangle",
+        "--quiet",
+        "--robot",
+        urdf.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        e.contains("bare_link.urdf: link `link1`: field `collision`"),
+        "{e}"
+    );
+    // An unwritable trace.
+    let e = fails(&[
+        "scene",
+        "rectangle",
+        "--quiet",
+        "--trace",
+        "/nonexistent/dir/t.jsonl",
+    ]);
+    assert!(
+        e.contains("cannot create the trace file /nonexistent/dir/t.jsonl"),
+        "{e}"
+    );
+}

@@ -32,10 +32,15 @@ fn five_obstacles_at_100_s_in_millimetres() {
     );
     let margin = v["margin"].as_f64().expect("margin");
     // 15 mm safety + the default snake's link radius (20 mm) and chord allowance.
-    let robot = gtvp::robot::SnakeModel::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/snake.urdf"))
-        .expect("the default robot loads");
+    let robot = gtvp::robot::SnakeModel::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/snake.urdf"),
+    )
+    .expect("the default robot loads");
     let expected = 15.0 + 1e3 * (robot.link_radius() + robot.chord_allowance());
-    assert!((margin - expected).abs() < 1e-9 && margin > 35.0, "{margin} vs {expected}");
+    assert!(
+        (margin - expected).abs() < 1e-9 && margin > 35.0,
+        "{margin} vs {expected}"
+    );
     assert!(v["certified_clearance"].as_f64().expect("clearance") >= margin);
     assert!(v["min_radius"].as_f64().expect("min_radius") > 0.0);
     assert_eq!(v["continuity"], "G2");

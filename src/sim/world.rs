@@ -285,23 +285,32 @@ impl SimWorld {
     ///
     /// Position tracking is rapier's implicit joint spring (stable at any
     /// stiffness, coupled exactly through the multibody's mass matrix), with its
-    /// rest at the target; the joint's motor adds the velocity feed-forward and
-    /// damping, its force limited to the URDF's effort.
+    /// rest at the target and its stiffness lowered when needed so that it pulls
+    /// with at most the URDF's effort; the joint's motor adds the velocity
+    /// feed-forward and damping, its force limited to the same effort.
     pub fn drive(&mut self, which: usize, target: f64, velocity: f64) {
         let (joint, gains) = if which == 0 {
-            (&self.feed, self.feed_gains)
+            (self.feed.clone(), self.feed_gains)
         } else {
-            (&self.joints[which - 1], self.gains)
+            (self.joints[which - 1].clone(), self.gains)
         };
         let spring_axis = match joint.axis {
             JointAxis::LinX => 0,
             _ => 3,
         };
+        // rapier does not cap a spring's force: soften it so that at the current
+        // error it pulls with at most the joint's effort.
+        let error = (self.joint_position(&joint) - target).abs();
+        let stiffness = if error > 0.0 {
+            gains.stiffness.min(joint.max_force / error)
+        } else {
+            gains.stiffness
+        };
         if let Some((mb, link)) = self.physics.multibody_joints.get_mut(joint.handle)
             && let Some(l) = mb.link_mut(link)
         {
             l.joint
-                .set_spring(spring_axis, gains.stiffness as Real, target as Real);
+                .set_spring(spring_axis, stiffness as Real, target as Real);
             l.joint
                 .data
                 .set_motor(

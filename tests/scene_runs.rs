@@ -1,0 +1,128 @@
+//! Headless runs of the full scenes with the default robot: the clearance of
+//! the simulated links, contacts, joint limits and the tip at x_end; the
+//! controller's hold and retreat; an infeasible scene handled safely.
+
+use std::process::Command;
+
+use gtvp::scene::Scene;
+use gtvp::sim::controller::Mode;
+use gtvp::sim::run::{RunOptions, RunSummary, run};
+
+fn run_scene(name: &str) -> RunSummary {
+    let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
+    run(&scene, &RunOptions::default(), &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// The acceptance of a scene the snake must complete: clearance at every
+/// physics step at least the safety distance, no contact, joints within their
+/// limits, the tip within 5 mm of x_end once deployed.
+fn assert_completed(s: &RunSummary) {
+    let what = &s.scene;
+    assert!(
+        s.min_clearance.value >= s.safety_distance,
+        "{what}: clearance {} at t = {}",
+        s.min_clearance.value,
+        s.min_clearance.t
+    );
+    assert_eq!(s.contact_steps, 0, "{what}: contacts");
+    assert!(
+        s.joint_limit_excess <= 1e-3,
+        "{what}: joint limits exceeded by {}",
+        s.joint_limit_excess
+    );
+    assert!(
+        s.deployed_at.is_some(),
+        "{what}: the tip never reached x_end"
+    );
+    let tip = s.tip_to_end_max.expect("deployed");
+    assert!(tip <= 0.005, "{what}: the tip strayed {tip} m from x_end");
+    assert_eq!(s.infeasible_ticks, 0, "{what}");
+    assert!(
+        s.check_failures().is_empty(),
+        "{what}: {:?}",
+        s.check_failures()
+    );
+    // Every step was measured and every period replanned.
+    assert_eq!(s.steps, (s.duration / s.dt).round() as usize);
+    assert_eq!(s.node_min_clearance.len(), 19);
+}
+
+#[test]
+fn five_obstacles_full_100_s_keeps_the_safety_distance() {
+    let s = run_scene("five_obstacles");
+    assert_completed(&s);
+    assert_eq!(s.replans, 1000);
+    // The tightest moments are in the active window, where the line is blocked.
+    assert!(
+        s.min_clearance.t > 83.0,
+        "minimum at t = {}",
+        s.min_clearance.t
+    );
+    // Joint targets are tracked closely (springs with velocity feed-forward).
+    assert!(s.joint_error_max < 0.02, "{}", s.joint_error_max);
+}
+
+#[test]
+fn single_obstacle_scenes_keep_the_safety_distance() {
+    for name in ["rectangle", "circle", "parallelogram", "irregular"] {
+        assert_completed(&run_scene(name));
+    }
+}
+
+#[test]
+fn crossing_obstacle_makes_the_body_retreat_without_contact() {
+    let s = run_scene("crossing");
+    assert_eq!(s.contact_steps, 0);
+    assert!(
+        s.min_clearance.value >= s.safety_distance,
+        "clearance {} at t = {}",
+        s.min_clearance.value,
+        s.min_clearance.t
+    );
+    assert!(s.retreats >= 1, "no retreat: {:?}", s.intervals);
+    // The retreat starts when the disc switches the path to its other side, near the line crossing at 41.7 s.
+    let retreat = s
+        .intervals
+        .iter()
+        .find(|i| i.mode == Mode::Retreating)
+        .expect("a retreat");
+    assert!(retreat.start > 38.0 && retreat.start < 45.0, "{retreat:?}");
+    assert!(
+        retreat.end.is_some_and(|e| e < s.duration),
+        "the body redeploys after retreating"
+    );
+}
+
+#[test]
+fn obstacle_parked_on_x_end_is_refused_handled_safely_and_fails_check() {
+    let s = run_scene("parked_on_end");
+    assert!(
+        s.infeasible_ticks > 100,
+        "{} infeasible ticks",
+        s.infeasible_ticks
+    );
+    assert_eq!(s.contact_steps, 0);
+    assert!(s.min_clearance.value >= s.safety_distance);
+    assert!(s.holds + s.retreats >= 1);
+    assert!(
+        s.deployed_at.is_none(),
+        "the tip cannot rest at x_end under the box"
+    );
+
+    let out = Command::new(env!("CARGO_BIN_EXE_gtvp"))
+        .args(["scene", "parked_on_end", "--check", "--quiet"])
+        .output()
+        .expect("run gtvp");
+    assert_eq!(out.status.code(), Some(3), "--check fails");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("check failed: "));
+
+    let out = Command::new(env!("CARGO_BIN_EXE_gtvp"))
+        .args(["scene", "rectangle", "--check", "--quiet"])
+        .output()
+        .expect("run gtvp");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
