@@ -56,6 +56,9 @@ struct Search<'a> {
     witness: Witness,
     lower: f64,
     budget: usize,
+    /// Bounds at or above this cannot change the clearance over all obstacles
+    /// (another obstacle is already known to be that close): stop refining there.
+    ceiling: f64,
 }
 
 impl Search<'_> {
@@ -83,7 +86,7 @@ impl Search<'_> {
             + ROUNDING;
         // The bounding circle gives a cheap lower bound first.
         let coarse = (point_segment_distance(self.center, a, b) - self.radius - eps).max(0.0);
-        if coarse >= self.upper - self.tolerance {
+        if coarse >= self.upper.min(self.ceiling) - self.tolerance {
             return self.close(coarse);
         }
         let chord = segment_shape_distance(a, b, self.shape);
@@ -94,7 +97,10 @@ impl Search<'_> {
             self.consider(a, piece, s0);
             self.consider(b, piece, s1);
         }
-        if eps <= self.tolerance || bound >= self.upper - self.tolerance || self.budget == 0 {
+        if eps <= self.tolerance
+            || bound >= self.upper.min(self.ceiling) - self.tolerance
+            || self.budget == 0
+        {
             return self.close(bound);
         }
         self.budget -= 1;
@@ -119,6 +125,60 @@ impl Search<'_> {
 
 /// Certify `pieces` against one obstacle.
 pub fn certify_obstacle(pieces: &[Bezier], shape: &WorldShape, tolerance: f64) -> ObstacleBound {
+    let boxes: Vec<(Vec2, Vec2)> = pieces.iter().map(|p| bounding_box(&p.points)).collect();
+    certify_with(pieces, &boxes, shape, tolerance, f64::INFINITY)
+}
+
+/// Certify `pieces` against every obstacle. The bound is tight (within
+/// `tolerance`) for the obstacle closest to the curve and for any below
+/// `floor` (the margin: violations are measured exactly); for the others it
+/// is a rigorous lower bound at least `floor`, refined only until it cannot
+/// be the smallest.
+pub fn certify_all<'a>(
+    pieces: &[Bezier],
+    shapes: impl Iterator<Item = &'a WorldShape>,
+    tolerance: f64,
+    floor: f64,
+) -> Vec<ObstacleBound> {
+    let boxes: Vec<(Vec2, Vec2)> = pieces.iter().map(|p| bounding_box(&p.points)).collect();
+    let shapes: Vec<&WorldShape> = shapes.collect();
+    // Nearest obstacles first, by their bounding circles against the pieces' boxes.
+    let mut order: Vec<(f64, usize)> = shapes
+        .iter()
+        .enumerate()
+        .map(|(i, shape)| {
+            let (c, r) = shape.bounding_circle();
+            let gap = boxes
+                .iter()
+                .map(|(lo, hi)| (c - c.sup(lo).inf(hi)).norm() - r)
+                .fold(f64::INFINITY, f64::min);
+            (gap, i)
+        })
+        .collect();
+    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<Option<ObstacleBound>> = vec![None; shapes.len()];
+    let mut ceiling = f64::INFINITY;
+    for (_, i) in order {
+        let b = certify_with(
+            pieces,
+            &boxes,
+            shapes[i],
+            tolerance,
+            ceiling.max(floor + tolerance),
+        );
+        ceiling = ceiling.min(b.upper);
+        out[i] = Some(b);
+    }
+    out.into_iter().flatten().collect()
+}
+
+fn certify_with(
+    pieces: &[Bezier],
+    boxes: &[(Vec2, Vec2)],
+    shape: &WorldShape,
+    tolerance: f64,
+    ceiling: f64,
+) -> ObstacleBound {
     let (center, radius) = shape.bounding_circle();
     let mut search = Search {
         shape,
@@ -133,16 +193,14 @@ pub fn certify_obstacle(pieces: &[Bezier], shape: &WorldShape, tolerance: f64) -
         },
         lower: f64::INFINITY,
         budget: BRANCH_BUDGET,
+        ceiling,
     };
     // Pieces nearest first: the upper bound tightens early and far pieces are
     // then rejected by their box alone.
-    let mut order: Vec<(f64, usize)> = pieces
+    let mut order: Vec<(f64, usize)> = boxes
         .iter()
         .enumerate()
-        .map(|(k, piece)| {
-            let (lo, hi) = bounding_box(&piece.points);
-            ((center - center.sup(&lo).inf(&hi)).norm() - radius, k)
-        })
+        .map(|(k, (lo, hi))| ((center - center.sup(lo).inf(hi)).norm() - radius, k))
         .collect();
     order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     if let Some(&(_, k)) = order.first() {
@@ -152,7 +210,7 @@ pub fn certify_obstacle(pieces: &[Bezier], shape: &WorldShape, tolerance: f64) -
     }
     for &(box_gap, k) in &order {
         let pts = &pieces[k].points;
-        if box_gap >= search.upper {
+        if box_gap >= search.upper.min(search.ceiling) {
             search.close(box_gap);
         } else if pts.len() > MAX_POINTS {
             // Beyond the stack arrays: bound by the hull's box alone (still rigorous).

@@ -7,7 +7,7 @@ use super::amplify::{Group, amplify_groups, control_polygon};
 use super::bezier::{BernsteinBasis, Bezier, radius_of_curvature};
 use super::bspline::ClampedBSpline;
 use super::center::mid;
-use super::certify::{ObstacleBound, certify_obstacle};
+use super::certify::{ObstacleBound, certify_all};
 use super::features::{extract, fuzzy_center, judge_side};
 use super::outcome::{
     Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanStatus, Repair,
@@ -163,11 +163,12 @@ impl GtvpPlanner {
             // Step 6: the curve, as Bezier pieces of degree n.
             let spline = ClampedBSpline::new(p.order, polygon);
             let pieces = spline.to_bezier_pieces();
-            let bounds: Vec<ObstacleBound> = problem
-                .obstacles
-                .iter()
-                .map(|o| certify_obstacle(&pieces, &o.shape, p.tolerance))
-                .collect();
+            let bounds: Vec<ObstacleBound> = certify_all(
+                &pieces,
+                problem.obstacles.iter().map(|o| &o.shape),
+                p.tolerance,
+                p.margin,
+            );
             let violators: Vec<usize> = (0..n).filter(|&i| bounds[i].lower < p.margin).collect();
             let clearance = bounds.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
 
