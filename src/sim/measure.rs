@@ -3,9 +3,9 @@
 //! (parry3d), per key node as in the paper's Figure 9, and contacts from
 //! rapier's narrow phase.
 //!
-//! Every link/obstacle pair gets an exact distance unless the pair's bounding
-//! boxes are already farther apart than that link's closest obstacle, in which
-//! case the pair cannot be the link's minimum; the minima are therefore exact.
+//! Link/obstacle pairs are taken nearest bounding boxes first, with exact
+//! distances until a pair's boxes are farther apart than the closest pair
+//! found: no farther pair can be closer, so the minimum is exact.
 
 use parry3d::bounding_volume::BoundingVolume;
 use parry3d::query;
@@ -21,8 +21,6 @@ pub struct Measurement {
     pub min_clearance: f64,
     /// Index of the link and the name of the obstacle of that minimum.
     pub closest: Option<(usize, usize)>,
-    /// Per link, its smallest distance to any obstacle.
-    pub link_clearance: Vec<f64>,
     /// Per key node (joint centres, then the tip): the distance from the body's
     /// surface there (a ball of the link radius) to the nearest obstacle.
     pub node_clearance: Vec<f64>,
@@ -49,45 +47,44 @@ pub fn measure(world: &SimWorld, shapes: &[Shape]) -> Measurement {
         ..Default::default()
     };
 
-    let nearest = |pose: &Pose, shape: &dyn parry3d::shape::Shape| -> (f64, Option<usize>) {
+    // Every link/obstacle pair, nearest boxes first; exact distances until the
+    // next pair's boxes are farther apart than the closest pair found.
+    let links: Vec<(&Pose, &dyn parry3d::shape::Shape)> = world
+        .links
+        .iter()
+        .filter_map(|l| world.collider_pose(l.collider))
+        .collect();
+    let mut pairs: Vec<(f32, usize, usize)> = Vec::with_capacity(links.len() * obstacles.len());
+    for (i, (pose, shape)) in links.iter().enumerate() {
         let aabb = shape.compute_aabb(pose);
-        let mut order: Vec<(f32, usize)> = obstacle_boxes
-            .iter()
-            .enumerate()
-            .map(|(j, b)| (aabb_gap(&aabb, b), j))
-            .collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut best = (f64::INFINITY, None);
-        for (gap, j) in order {
-            if (gap as f64) >= best.0 {
-                break;
-            }
-            let (p2, s2) = obstacles[j];
-            if let Ok(d) = query::distance(pose, shape, p2, s2) {
-                let d = d.distance as f64;
-                if d < best.0 {
-                    best = (d, Some(j));
-                }
-            }
+        pairs.extend(
+            obstacle_boxes
+                .iter()
+                .enumerate()
+                .map(|(j, b)| (aabb_gap(&aabb, b), i, j)),
+        );
+    }
+    pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    for (gap, i, j) in pairs {
+        if gap as f64 >= m.min_clearance {
+            break;
         }
-        best
-    };
-
+        let ((p1, s1), (p2, s2)) = (links[i], obstacles[j]);
+        if let Ok(d) = query::distance(p1, s1, p2, s2)
+            && (d.distance as f64) < m.min_clearance
+        {
+            m.min_clearance = d.distance as f64;
+            m.closest = Some((i, j));
+        }
+    }
     let mut radius = 0.0;
-    for (i, link) in world.links.iter().enumerate() {
-        if let Some((pose, shape)) = world.collider_pose(link.collider) {
-            let (d, j) = nearest(pose, shape);
-            m.link_clearance.push(d);
-            if d < m.min_clearance {
-                m.min_clearance = d;
-                m.closest = j.map(|j| (i, j));
-            }
-        }
+    for link in &world.links {
         if let Some(axis) = world.link_axis(link) {
             m.link_axes.push(axis);
         }
         radius = link.radius;
     }
+
     // Key nodes: the obstacles are prisms along z and the body lies at z = 0,
     // so a ball's distance to a prism is the planar distance from its centre
     // to the cross-section minus its radius. Node positions are the simulated
@@ -102,13 +99,17 @@ pub fn measure(world: &SimWorld, shapes: &[Shape]) -> Measurement {
         .zip(shapes)
         .filter_map(|(o, shape)| world.body_pose(o.body).map(|p| shape.placed(&p)))
         .collect();
+    let circles: Vec<(Vec2, f64)> = sections.iter().map(|s| s.bounding_circle()).collect();
     m.node_clearance = nodes
         .iter()
         .map(|p| {
-            sections
-                .iter()
-                .map(|s| point_shape_distance(*p, s) - radius)
-                .fold(f64::INFINITY, f64::min)
+            let mut best = f64::INFINITY;
+            for (s, (c, r)) in sections.iter().zip(&circles) {
+                if (p - c).norm() - r - radius < best {
+                    best = best.min(point_shape_distance(*p, s) - radius);
+                }
+            }
+            best
         })
         .collect();
 
