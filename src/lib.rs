@@ -24,6 +24,7 @@
 pub mod export;
 pub mod geometry;
 pub mod planner;
+pub mod record;
 pub mod robot;
 pub mod scene;
 pub mod sim;

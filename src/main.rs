@@ -6,6 +6,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
 use gtvp::planner::GtvpPlanner;
+use gtvp::record::{Recorder, Sink};
 use gtvp::robot::SnakeModel;
 use gtvp::scene::{self, Scene};
 use gtvp::sim::run::{Observer, RunOptions, StepView};
@@ -67,6 +68,18 @@ enum Command {
         /// No progress bar and no table.
         #[arg(long)]
         quiet: bool,
+        /// Write the Rerun recording to this file (default: recordings/SCENE.rrd).
+        #[arg(long, conflicts_with_all = ["spawn", "connect", "no_record"])]
+        save: Option<PathBuf>,
+        /// Start a Rerun viewer and stream to it.
+        #[arg(long, conflicts_with_all = ["connect", "no_record"])]
+        spawn: bool,
+        /// Stream to a running Rerun viewer.
+        #[arg(long, num_args = 0..=1, default_missing_value = "rerun+http://127.0.0.1:9876/proxy", conflicts_with = "no_record")]
+        connect: Option<String>,
+        /// Do not record.
+        #[arg(long)]
+        no_record: bool,
     },
     /// List the scenes.
     Scenes,
@@ -100,6 +113,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
             trace,
             check,
             quiet,
+            save,
+            spawn,
+            connect,
+            no_record,
         } => {
             let options = RunOptions {
                 duration,
@@ -107,7 +124,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 replan_period,
                 robot,
             };
-            simulate(&scene, &options, summary, trace, check, quiet)
+            let sink = match (save, spawn, connect, no_record) {
+                (_, _, _, true) => None,
+                (Some(path), _, _, _) => Some(Sink::Save(path)),
+                (_, true, _, _) => Some(Sink::Spawn),
+                (_, _, Some(url), _) => Some(Sink::Connect(url)),
+                _ => Some(Sink::Save(PathBuf::new())),
+            };
+            simulate(&scene, &options, summary, trace, check, quiet, sink)
         }
         Command::Scenes => {
             for (name, path) in scene::list() {
@@ -231,8 +255,18 @@ fn simulate(
     trace: Option<PathBuf>,
     check: bool,
     quiet: bool,
+    sink: Option<Sink>,
 ) -> Result<ExitCode> {
     let scene = Scene::load(name)?;
+    // An empty save path stands for the default file.
+    let sink = sink.map(|s| match s {
+        Sink::Save(p) if p.as_os_str().is_empty() => Sink::Save(gtvp::record::default_path(&scene)),
+        other => other,
+    });
+    let mut recorder = match &sink {
+        Some(s) => Some(Recorder::new(&scene, s)?),
+        None => None,
+    };
     let total = (options.duration.unwrap_or(scene.duration) / options.dt.unwrap_or(scene.dt))
         .round() as u64;
     let mut progress = Progress {
@@ -258,6 +292,9 @@ fn simulate(
         if let Some(w) = writer.as_mut() {
             observers.push(w);
         }
+        if let Some(r) = recorder.as_mut() {
+            observers.push(r);
+        }
         gtvp::sim::run::run(&scene, options, &mut observers)
     };
     if let Some(bar) = progress.bar.take() {
@@ -268,6 +305,9 @@ fn simulate(
         w.finish()
             .with_context(|| format!("cannot write the trace file {}", p.display()))?;
     }
+    if let Some(r) = recorder {
+        r.finish()?;
+    }
     if let Some(p) = &summary {
         let json = gtvp::export::summary::summary_json(&s, &scene);
         std::fs::write(p, serde_json::to_string_pretty(&json)?)
@@ -275,6 +315,13 @@ fn simulate(
     }
     if !quiet {
         println!("{}", gtvp::export::summary::summary_table(&s, &scene));
+        if let Some(Sink::Save(p)) = &sink {
+            println!(
+                "recording: {}\n  view it with `rerun {}` (pip install rerun-sdk==0.36.3)",
+                p.display(),
+                p.display()
+            );
+        }
     }
     let failures = s.check_failures();
     if check && !failures.is_empty() {

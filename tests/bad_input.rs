@@ -220,7 +220,13 @@ fn bad_scene_flags_and_robots_for_a_run() {
         ("--duration", "0"),
         ("--replan-period", "nan"),
     ] {
-        let e = fails(&["scene", "rectangle", "--quiet", &format!("{flag}={value}")]);
+        let e = fails(&[
+            "scene",
+            "rectangle",
+            "--quiet",
+            "--no-record",
+            &format!("{flag}={value}"),
+        ]);
         assert!(
             e.contains(&format!("{flag} ")) && e.contains("must be a positive number of seconds"),
             "{e}"
@@ -236,6 +242,7 @@ fn bad_scene_flags_and_robots_for_a_run() {
         "scene",
         "rectangle",
         "--quiet",
+        "--no-record",
         "--robot",
         urdf.to_str().expect("utf-8"),
     ]);
@@ -255,6 +262,7 @@ fn bad_scene_flags_and_robots_for_a_run() {
         "scene",
         "rectangle",
         "--quiet",
+        "--no-record",
         "--robot",
         urdf.to_str().expect("utf-8"),
     ]);
@@ -267,6 +275,7 @@ fn bad_scene_flags_and_robots_for_a_run() {
         "scene",
         "rectangle",
         "--quiet",
+        "--no-record",
         "--trace",
         "/nonexistent/dir/t.jsonl",
     ]);

@@ -110,14 +110,20 @@ fn obstacle_parked_on_x_end_is_refused_handled_safely_and_fails_check() {
     );
 
     let out = Command::new(env!("CARGO_BIN_EXE_gtvp"))
-        .args(["scene", "parked_on_end", "--check", "--quiet"])
+        .args([
+            "scene",
+            "parked_on_end",
+            "--check",
+            "--quiet",
+            "--no-record",
+        ])
         .output()
         .expect("run gtvp");
     assert_eq!(out.status.code(), Some(3), "--check fails");
     assert!(String::from_utf8_lossy(&out.stderr).contains("check failed: "));
 
     let out = Command::new(env!("CARGO_BIN_EXE_gtvp"))
-        .args(["scene", "rectangle", "--check", "--quiet"])
+        .args(["scene", "rectangle", "--check", "--quiet", "--no-record"])
         .output()
         .expect("run gtvp");
     assert!(

@@ -103,7 +103,13 @@ fn reported_clearance_matches_an_independent_computation_from_the_trace() {
     let trace = dir.join("five_obstacles.jsonl");
     let summary = dir.join("five_obstacles_summary.json");
     let out = Command::new(env!("CARGO_BIN_EXE_gtvp"))
-        .args(["scene", "five_obstacles", "--quiet", "--trace"])
+        .args([
+            "scene",
+            "five_obstacles",
+            "--quiet",
+            "--no-record",
+            "--trace",
+        ])
         .arg(&trace)
         .arg("--summary")
         .arg(&summary)

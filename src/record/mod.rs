@@ -1,0 +1,431 @@
+//! Streams a run to Rerun: the world (obstacles, robot, path, feature points),
+//! clearance and contacts, on the `sim_time` (seconds) and `tick` timelines.
+//!
+//! The recorder is an [`Observer`] of the run: it reads each step and changes
+//! nothing, so a run gives the same summary with and without recording.
+//! 3-D entities are in metres (the planar scene at z = 0); plots are in the
+//! scene's units. Geometry is logged at the replan rate; per-step scalars
+//! (clearance per key node, tracking error) are buffered and sent as columns
+//! at the end, which keeps the cost of recording a small fraction of a run.
+//!
+//! Limitations: the URDF itself is not logged (the `sdk` feature of the rerun
+//! crate has no URDF loader); the links are logged as capsules.
+
+use std::path::PathBuf;
+
+use rerun::{RecordingStream, RecordingStreamBuilder};
+
+use crate::geometry::Vec2;
+use crate::planner::PlanStatus;
+use crate::scene::Scene;
+use crate::sim::run::{Observer, StepView};
+
+/// Where the recording goes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Sink {
+    /// An .rrd file.
+    Save(PathBuf),
+    /// A viewer started for this run.
+    Spawn,
+    /// A running viewer at this gRPC URL (e.g. `rerun+http://127.0.0.1:9876/proxy`).
+    Connect(String),
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("{what}: {message}")]
+pub struct RecordError {
+    pub what: String,
+    pub message: String,
+}
+
+fn err(what: impl Into<String>, e: impl std::fmt::Display) -> RecordError {
+    RecordError {
+        what: what.into(),
+        message: e.to_string(),
+    }
+}
+
+/// A distinct colour per obstacle.
+fn colour(i: usize) -> rerun::Color {
+    const PALETTE: [[u8; 3]; 8] = [
+        [31, 119, 180],
+        [255, 127, 14],
+        [44, 160, 44],
+        [214, 39, 40],
+        [148, 103, 189],
+        [140, 86, 75],
+        [227, 119, 194],
+        [127, 127, 127],
+    ];
+    let [r, g, b] = PALETTE[i % PALETTE.len()];
+    rerun::Color::from_rgb(r, g, b)
+}
+
+fn p3(p: Vec2, z: f64) -> [f32; 3] {
+    [p.x as f32, p.y as f32, z as f32]
+}
+
+/// The outline of a shape as world points (a circle as a 48-gon).
+fn outline(shape: &crate::geometry::WorldShape) -> Vec<Vec2> {
+    match shape {
+        crate::geometry::WorldShape::Circle { center, radius } => (0..=48)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 48.0;
+                center + Vec2::new(a.cos(), a.sin()) * *radius
+            })
+            .collect(),
+        crate::geometry::WorldShape::Polygon { vertices, .. } => {
+            let mut v = vertices.clone();
+            if let Some(first) = vertices.first() {
+                v.push(*first);
+            }
+            v
+        }
+    }
+}
+
+#[derive(Default)]
+struct Columns {
+    times: Vec<f64>,
+    ticks: Vec<i64>,
+    values: Vec<f64>,
+}
+
+impl Columns {
+    fn push(&mut self, t: f64, tick: i64, v: f64) {
+        self.times.push(t);
+        self.ticks.push(tick);
+        self.values.push(v);
+    }
+}
+
+pub struct Recorder {
+    rec: RecordingStream,
+    to_units: f64,
+    heights: Vec<f64>,
+    clearance_min: Columns,
+    clearance_nodes: Vec<Columns>,
+    tracking: Columns,
+    had_contacts: bool,
+    error: Option<RecordError>,
+}
+
+impl Recorder {
+    pub fn new(scene: &Scene, sink: &Sink) -> Result<Self, RecordError> {
+        let builder = RecordingStreamBuilder::new("gtvp");
+        let rec = match sink {
+            Sink::Save(path) => {
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir)
+                        .map_err(|e| err(format!("cannot create {}", dir.display()), e))?;
+                }
+                builder
+                    .save(path)
+                    .map_err(|e| err(format!("cannot write the recording {}", path.display()), e))?
+            }
+            Sink::Spawn => builder
+                .spawn()
+                .map_err(|e| err("cannot start the Rerun viewer (is `rerun` on the PATH?)", e))?,
+            Sink::Connect(url) => builder
+                .connect_grpc_opts(url.clone())
+                .map_err(|e| err(format!("cannot connect to {url}"), e))?,
+        };
+        let mut r = Self {
+            rec,
+            to_units: scene.units.from_si(),
+            heights: scene.obstacles.iter().map(|o| o.height).collect(),
+            clearance_min: Columns::default(),
+            clearance_nodes: Vec::new(),
+            tracking: Columns::default(),
+            had_contacts: false,
+            error: None,
+        };
+        r.log_static(scene)
+            .map_err(|e| err("cannot log the scene", e))?;
+        Ok(r)
+    }
+
+    fn log_static(&mut self, scene: &Scene) -> rerun::RecordingStreamResult<()> {
+        use rerun::blueprint::components::PlayState;
+        use rerun::blueprint::{
+            Blueprint, Horizontal, Spatial3DView, TimePanel, TimeSeriesView, Vertical,
+        };
+        Blueprint::new(Horizontal::new([
+            Spatial3DView::new("World").with_origin("/world").into(),
+            Vertical::new([
+                TimeSeriesView::new("Clearance per key node (Figure 9)")
+                    .with_origin("/plots/clearance")
+                    .into(),
+                TimeSeriesView::new("Plan time (us)")
+                    .with_origin("/plots/plan_time_us")
+                    .into(),
+                TimeSeriesView::new("Tracking error (rad)")
+                    .with_origin("/plots/tracking_error")
+                    .into(),
+                TimeSeriesView::new("Min radius of curvature")
+                    .with_origin("/plots/min_radius")
+                    .into(),
+            ])
+            .into(),
+        ]))
+        // Open on the simulated-time timeline, at the latest data (a file opens at its end).
+        .with_time_panel(
+            TimePanel::new()
+                .with_timeline("sim_time")
+                .with_play_state(PlayState::Following),
+        )
+        .send(&self.rec, rerun::blueprint::BlueprintActivation::default())?;
+        // Each obstacle's trail: its reference point over the whole span, from its motion law.
+        for (i, o) in scene.obstacles.iter().enumerate() {
+            let n = 400;
+            let trail: Vec<[f32; 3]> = (0..=n)
+                .map(|k| {
+                    p3(
+                        scene
+                            .pose_at(o, scene.duration * k as f64 / n as f64)
+                            .translation,
+                        0.0,
+                    )
+                })
+                .collect();
+            self.rec.log_static(
+                format!("world/obstacles/{}/trail", o.name),
+                &rerun::LineStrips3D::new([trail])
+                    .with_colors([colour(i)])
+                    .with_radii([0.002]),
+            )?;
+        }
+        let task = &scene.task;
+        self.rec.log_static(
+            "world/task",
+            &rerun::Points3D::new([p3(task.start, 0.0), p3(task.end, 0.0)])
+                .with_labels(["x_start", "x_end"])
+                .with_radii([0.012]),
+        )?;
+        Ok(())
+    }
+
+    /// Send the buffered time series and flush; the first logging error met is returned.
+    pub fn finish(mut self) -> Result<(), RecordError> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        let send = |rec: &RecordingStream,
+                    path: String,
+                    c: &Columns|
+         -> rerun::RecordingStreamResult<()> {
+            if c.values.is_empty() {
+                return Ok(());
+            }
+            rec.send_columns(
+                path,
+                [
+                    rerun::TimeColumn::new_duration_secs("sim_time", c.times.iter().copied()),
+                    rerun::TimeColumn::new_sequence("tick", c.ticks.iter().copied()),
+                ],
+                rerun::Scalars::new(c.values.iter().copied()).columns_of_unit_batches()?,
+            )
+        };
+        let result = (|| {
+            send(&self.rec, "plots/clearance/min".into(), &self.clearance_min)?;
+            for (i, c) in self.clearance_nodes.iter().enumerate() {
+                send(&self.rec, format!("plots/clearance/d{}", i + 1), c)?;
+            }
+            send(&self.rec, "plots/tracking_error".into(), &self.tracking)?;
+            Ok::<(), rerun::RecordingStreamError>(())
+        })();
+        result.map_err(|e| err("cannot finish the recording", e))?;
+        self.rec
+            .flush_blocking()
+            .map_err(|e| err("cannot flush the recording", e))
+    }
+
+    fn step(&mut self, v: &StepView<'_>) -> rerun::RecordingStreamResult<()> {
+        let k = self.to_units;
+        let (t, tick) = (v.t, v.step as i64);
+        let m = v.measurement;
+        self.clearance_min.push(t, tick, m.min_clearance * k);
+        if self.clearance_nodes.len() < m.node_clearance.len() {
+            self.clearance_nodes
+                .resize_with(m.node_clearance.len(), Columns::default);
+        }
+        for (c, d) in self.clearance_nodes.iter_mut().zip(&m.node_clearance) {
+            c.push(t, tick, d * k);
+        }
+        let tracking = v
+            .targets
+            .iter()
+            .zip(v.actual)
+            .skip(1)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        self.tracking.push(t, tick, tracking);
+
+        let contacts = !m.contact_points.is_empty();
+        if contacts || self.had_contacts {
+            self.rec.set_duration_secs("sim_time", t);
+            self.rec.set_time_sequence("tick", tick);
+            let points: Vec<[f32; 3]> = m.contact_points.iter().map(|(p, _)| p3(*p, 0.0)).collect();
+            let normals: Vec<[f32; 3]> = m
+                .contact_points
+                .iter()
+                .map(|(_, n)| p3(*n * 0.05, 0.0))
+                .collect();
+            self.rec.log(
+                "world/contacts",
+                &rerun::Points3D::new(points.clone()).with_radii([0.01]),
+            )?;
+            self.rec.log(
+                "world/contacts/normals",
+                &rerun::Arrows3D::from_vectors(normals).with_origins(points),
+            )?;
+        }
+        self.had_contacts = contacts;
+
+        let Some(replan) = v.replan else {
+            return Ok(());
+        };
+        self.rec.set_duration_secs("sim_time", t);
+        self.rec.set_time_sequence("tick", tick);
+        let plan = &replan.plan;
+        self.rec.log(
+            "plots/plan_time_us",
+            &rerun::Scalars::new([replan.plan_time_us]),
+        )?;
+        if plan.status != PlanStatus::Infeasible && plan.metrics.min_radius.is_finite() {
+            self.rec.log(
+                "plots/min_radius",
+                &rerun::Scalars::new([plan.metrics.min_radius * k]),
+            )?;
+        }
+        if plan.status != PlanStatus::Certified {
+            let text = match &plan.infeasible {
+                Some(why) => format!("t = {t:.2} s: infeasible: {}", why.reason),
+                None => format!("t = {t:.2} s: repaired: {:?}", plan.repairs),
+            };
+            let level = if plan.infeasible.is_some() {
+                rerun::TextLogLevel::WARN
+            } else {
+                rerun::TextLogLevel::INFO
+            };
+            self.rec
+                .log("planner", &rerun::TextLog::new(text).with_level(level))?;
+        }
+
+        // Obstacles as wireframe prisms at their current poses, with their GTVP points.
+        for (i, (o, report)) in v
+            .scene
+            .obstacles_at(t)
+            .iter()
+            .zip(&plan.obstacles)
+            .enumerate()
+        {
+            let h = self.heights.get(i).copied().unwrap_or(0.1) / 2.0;
+            let ring = outline(&o.shape);
+            let bottom: Vec<[f32; 3]> = ring.iter().map(|p| p3(*p, -h)).collect();
+            let top: Vec<[f32; 3]> = ring.iter().map(|p| p3(*p, h)).collect();
+            let mut strips = vec![bottom, top];
+            if matches!(o.shape, crate::geometry::WorldShape::Polygon { .. }) {
+                strips.extend(ring.iter().map(|p| vec![p3(*p, -h), p3(*p, h)]));
+            }
+            let path = format!("world/obstacles/{}", o.name);
+            self.rec.log(
+                path.as_str(),
+                &rerun::LineStrips3D::new(strips)
+                    .with_colors([colour(i)])
+                    .with_radii([0.002]),
+            )?;
+            let pts = |v: &[Vec2]| -> Vec<[f32; 3]> { v.iter().map(|p| p3(*p, 0.0)).collect() };
+            let c = colour(i);
+            self.rec.log(
+                format!("{path}/feature_points"),
+                &rerun::Points3D::new(pts(&report.feature_points))
+                    .with_colors([c])
+                    .with_radii([0.006]),
+            )?;
+            self.rec.log(
+                format!("{path}/amplified_points"),
+                &rerun::Points3D::new(pts(&report.amplified_points))
+                    .with_colors([c])
+                    .with_radii([0.008]),
+            )?;
+            self.rec.log(
+                format!("{path}/fuzzy_center"),
+                &rerun::Points3D::new([p3(report.fuzzy_center, 0.0)])
+                    .with_colors([c])
+                    .with_radii([0.01]),
+            )?;
+            let o0: Vec<[f32; 3]> = report.center_point.iter().map(|p| p3(*p, 0.0)).collect();
+            self.rec.log(
+                format!("{path}/center_point"),
+                &rerun::Points3D::new(o0).with_colors([c]).with_radii([0.01]),
+            )?;
+        }
+
+        // The path the body follows, and the latest plan's control polygon.
+        let curve: Vec<[f32; 3]> = v
+            .controller
+            .pieces()
+            .iter()
+            .flat_map(|b| (0..8).map(move |j| b.eval(j as f64 / 8.0)))
+            .chain(v.controller.pieces().last().map(|b| b.eval(1.0)))
+            .map(|p| p3(p, 0.0))
+            .collect();
+        self.rec.log(
+            "world/path",
+            &rerun::LineStrips3D::new([curve])
+                .with_colors([rerun::Color::from_rgb(230, 30, 30)])
+                .with_radii([0.003]),
+        )?;
+        let polygon: Vec<[f32; 3]> = plan.control_polygon.iter().map(|p| p3(*p, 0.0)).collect();
+        self.rec.log(
+            "world/path/control_points",
+            &rerun::Points3D::new(polygon.clone()).with_radii([0.004]),
+        )?;
+        self.rec.log(
+            "world/path/control_polygon",
+            &rerun::LineStrips3D::new([polygon]).with_radii([0.001]),
+        )?;
+
+        // The robot: each link a capsule between its simulated joint centres.
+        for (link, (a, b)) in v.world.links.iter().zip(&m.link_axes) {
+            self.rec.log(
+                format!("world/robot/{}", link.name),
+                &rerun::Capsules3D::from_endpoints_and_radii(
+                    [p3(*a, 0.0)],
+                    [p3(*b, 0.0)],
+                    [link.radius as f32],
+                )
+                .with_colors([rerun::Color::from_rgb(200, 200, 210)]),
+            )?;
+        }
+        let mut nodes: Vec<[f32; 3]> = m.link_axes.iter().map(|(a, _)| p3(*a, 0.0)).collect();
+        if let Some((_, b)) = m.link_axes.last() {
+            nodes.push(p3(*b, 0.0));
+        }
+        let labels: Vec<String> = (1..=nodes.len()).map(|i| format!("d{i}")).collect();
+        self.rec.log(
+            "world/robot/key_nodes",
+            &rerun::Points3D::new(nodes)
+                .with_labels(labels)
+                .with_radii([0.008]),
+        )?;
+        Ok(())
+    }
+}
+
+impl Observer for Recorder {
+    fn on_step(&mut self, v: &StepView<'_>) {
+        if self.error.is_some() {
+            return;
+        }
+        if let Err(e) = self.step(v) {
+            self.error = Some(err("cannot log to the recording", e));
+        }
+    }
+}
+
+/// The default recording file of a scene.
+pub fn default_path(scene: &Scene) -> PathBuf {
+    PathBuf::from("recordings").join(format!("{}.rrd", scene.name))
+}

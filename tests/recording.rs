@@ -1,0 +1,180 @@
+//! A short run recorded to an .rrd file and read back with Rerun's own
+//! decoder: the entity paths, the number of `sim_time` points, and the
+//! clearance values against the run's summary; and recording does not change
+//! the run.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::process::Command;
+
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::log::{Chunk, LogMsg};
+
+fn gtvp(args: &[&str]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gtvp"))
+        .args(args)
+        .output()
+        .expect("run gtvp");
+    assert!(
+        out.status.success(),
+        "gtvp {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn recording_reads_back_with_entities_timeline_and_summary_values() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let rrd = dir.join("rectangle.rrd");
+    let summary = dir.join("rectangle_recorded.json");
+    let (rrd_s, summary_s) = (
+        rrd.to_str().expect("utf-8"),
+        summary.to_str().expect("utf-8"),
+    );
+    gtvp(&[
+        "scene",
+        "rectangle",
+        "--duration",
+        "5",
+        "--quiet",
+        "--save",
+        rrd_s,
+        "--summary",
+        summary_s,
+    ]);
+
+    let reader = std::io::BufReader::new(std::fs::File::open(&rrd).expect("the recording exists"));
+    let mut entities = BTreeSet::new();
+    let mut scalars: BTreeMap<String, Vec<(i64, f64)>> = BTreeMap::new();
+    for msg in DecoderApp::decode_lazy(reader) {
+        let msg = msg.expect("a valid message");
+        let LogMsg::ArrowMsg(store, arrow) = msg else {
+            continue;
+        };
+        if store.kind() != rerun::StoreKind::Recording {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
+        let path = chunk.entity_path().to_string();
+        entities.insert(path.clone());
+        if !path.starts_with("/plots/") {
+            continue;
+        }
+        let Some(times) = chunk.timelines().get(&"sim_time".into()) else {
+            continue;
+        };
+        let component = chunk
+            .components()
+            .keys()
+            .find(|c| c.as_str().contains("scalars"))
+            .copied()
+            .expect("a scalar component");
+        let values: Vec<f64> = chunk
+            .iter_slices::<f64>(component)
+            .flat_map(|s| s.to_vec())
+            .collect();
+        let ts: Vec<i64> = times.times_raw().to_vec();
+        assert_eq!(ts.len(), values.len(), "{path}");
+        scalars
+            .entry(path)
+            .or_default()
+            .extend(ts.into_iter().zip(values));
+    }
+
+    let mut expected: Vec<String> = [
+        "/world/obstacles/rectangle",
+        "/world/path",
+        "/world/path/control_points",
+        "/world/robot/key_nodes",
+        "/world/task",
+        "/plots/clearance/min",
+        "/plots/plan_time_us",
+        "/plots/tracking_error",
+        "/plots/min_radius",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for part in [
+        "trail",
+        "feature_points",
+        "amplified_points",
+        "center_point",
+        "fuzzy_center",
+    ] {
+        expected.push(format!("/world/obstacles/rectangle/{part}"));
+    }
+    expected.extend((1..=18).map(|i| format!("/world/robot/link{i}")));
+    expected.extend((1..=19).map(|i| format!("/plots/clearance/d{i}")));
+    for e in &expected {
+        assert!(entities.contains(e), "missing {e}; have {entities:?}");
+    }
+
+    // One sim_time point per physics step for the per-step series.
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).expect("summary")).expect("JSON");
+    let steps = s["steps"].as_u64().expect("steps") as usize;
+    assert_eq!(steps, 300);
+    let min = &scalars["/plots/clearance/min"];
+    assert_eq!(min.len(), steps);
+    let mut times: Vec<i64> = min.iter().map(|(t, _)| *t).collect();
+    times.dedup();
+    assert_eq!(times.len(), steps, "distinct sim_time points");
+    // The logged clearance is the summary's, to the last bit.
+    let logged = min.iter().map(|(_, v)| *v).fold(f64::INFINITY, f64::min);
+    let reported = s["min_clearance"]["value"].as_f64().expect("min_clearance");
+    assert_eq!(logged, reported);
+    for (i, node) in s["node_min_clearance"]
+        .as_array()
+        .expect("nodes")
+        .iter()
+        .enumerate()
+    {
+        let series = &scalars[&format!("/plots/clearance/d{}", i + 1)];
+        let logged = series.iter().map(|(_, v)| *v).fold(f64::INFINITY, f64::min);
+        assert_eq!(logged, node["value"].as_f64().expect("value"), "d{}", i + 1);
+    }
+    assert_eq!(
+        scalars["/plots/plan_time_us"].len(),
+        s["replans"].as_u64().expect("replans") as usize
+    );
+}
+
+#[test]
+fn recording_does_not_change_the_run() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let (a, b, rrd) = (
+        dir.join("with.json"),
+        dir.join("without.json"),
+        dir.join("with.rrd"),
+    );
+    let crossing = |recording: &[&str], summary: &std::path::Path| {
+        let mut args = vec![
+            "scene",
+            "crossing",
+            "--duration",
+            "50",
+            "--quiet",
+            "--summary",
+            summary.to_str().expect("utf-8"),
+        ];
+        args.extend_from_slice(recording);
+        gtvp(&args);
+    };
+    crossing(&["--save", rrd.to_str().expect("utf-8")], &a);
+    crossing(&["--no-record"], &b);
+    let read = |p: &std::path::Path| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(p).expect("summary")).expect("JSON");
+        // Only the timings may differ.
+        for k in [
+            "wall_seconds",
+            "sim_seconds_per_wall_second",
+            "plan_time_us",
+        ] {
+            v[k] = serde_json::Value::Null;
+        }
+        v
+    };
+    assert_eq!(read(&a), read(&b));
+}
