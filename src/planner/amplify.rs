@@ -26,12 +26,6 @@
 use super::features::ObstacleFeatures;
 use crate::geometry::{LineFrame, Vec2};
 
-/// The homothety of Eq. 7 about `center` with scale `k`.
-#[inline]
-pub fn homothety(p: Vec2, center: Vec2, k: f64) -> Vec2 {
-    center + (p - center) * k
-}
-
 /// The homothety with its component along the line scaled by `along` instead of `k`.
 #[inline]
 pub fn capped_homothety(p: Vec2, center: Vec2, k: f64, along: f64, line: &LineFrame) -> Vec2 {

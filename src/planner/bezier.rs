@@ -73,21 +73,6 @@ impl Bezier {
         }
         Bezier::new(self.points.windows(2).map(|w| (w[1] - w[0]) * n).collect())
     }
-
-    /// Upper bound of |d^2 p / ds^2| on [0, 1]: by the convex-hull property of the
-    /// second hodograph, n(n-1) times its largest second difference.
-    pub fn second_derivative_bound(&self) -> f64 {
-        let n = self.degree();
-        if n < 2 {
-            return 0.0;
-        }
-        let f = (n * (n - 1)) as f64;
-        self.points
-            .windows(3)
-            .map(|w| (w[2] - 2.0 * w[1] + w[0]).norm())
-            .fold(0.0, f64::max)
-            * f
-    }
 }
 
 /// Bernstein basis, first and second derivatives, evaluated once for a fixed

@@ -103,7 +103,6 @@ pub struct Controller {
     stale: bool,
     intervals: Vec<Interval>,
     targets: BodyTargets,
-    previous_targets: Option<BodyTargets>,
     extra_margin: f64,
     /// Joint targets (feed first) when the current path was adopted, and the
     /// time left to blend from them to the new path's.
@@ -150,7 +149,6 @@ impl Controller {
             stale: true,
             intervals: Vec::new(),
             targets,
-            previous_targets: None,
             extra_margin: 0.0,
             blend: None,
             commanded: Vec::new(),
@@ -354,7 +352,7 @@ impl Controller {
             vec![0.0; q.len()]
         };
         self.commanded.clone_from(&q);
-        self.previous_targets = Some(std::mem::replace(&mut self.targets, targets));
+        self.targets = targets;
         (q, v)
     }
 

@@ -12,7 +12,6 @@ use std::time::Instant;
 use super::controller::{Controller, ControllerConfig, Interval, Mode, PathPlanner, ReplanReport};
 use super::measure::{Measurement, measure};
 use super::world::{SimError, SimWorld};
-use crate::geometry::Vec2;
 use crate::planner::{GtvpPlanner, PlanStatus};
 use crate::robot::{RobotError, SnakeModel};
 use crate::scene::Scene;
@@ -403,9 +402,4 @@ pub fn run_with(
     s.wall_seconds = started.elapsed().as_secs_f64();
     s.sim_seconds_per_wall_second = duration / s.wall_seconds.max(1e-9);
     Ok(s)
-}
-
-/// The tip position in the plane (for observers).
-pub fn tip(m: &Measurement) -> Vec2 {
-    m.link_axes.last().map(|a| a.1).unwrap_or_default()
 }
