@@ -18,11 +18,7 @@ use gtvp::scene::Scene;
 fn setup() -> (Scene, GtvpPlanner) {
     let scene = Scene::load("five_obstacles").expect("the reference scene loads");
     let robot = SnakeModel::load(&scene.robot_urdf).expect("the default robot loads");
-    let params = scene.planner_params(
-        robot.link_radius(),
-        robot.chord_allowance(),
-        robot.min_radius(),
-    );
+    let params = scene.planner_params_for(&robot);
     (scene, GtvpPlanner::new(params).expect("valid parameters"))
 }
 

@@ -6,11 +6,7 @@ use gtvp::scene::Scene;
 fn main() {
     let scene = Scene::load("five_obstacles").expect("scene");
     let robot = SnakeModel::load(&scene.robot_urdf).expect("robot");
-    let params = scene.planner_params(
-        robot.link_radius(),
-        robot.chord_allowance(),
-        robot.min_radius(),
-    );
+    let params = scene.planner_params_for(&robot);
     let problems: Vec<_> = (830..=1000)
         .map(|i| scene.problem_at(i as f64 / 10.0))
         .collect();

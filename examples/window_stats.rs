@@ -10,11 +10,7 @@ fn main() {
         .unwrap_or_else(|| "five_obstacles".into());
     let scene = Scene::load(&name).expect("scene");
     let robot = SnakeModel::load(&scene.robot_urdf).expect("robot");
-    let params = scene.planner_params(
-        robot.link_radius(),
-        robot.chord_allowance(),
-        robot.min_radius(),
-    );
+    let params = scene.planner_params_for(&robot);
     let mut planner = GtvpPlanner::new(params).expect("params");
     let ticks = (scene.duration * 10.0).round() as usize;
     for i in 0..=ticks {

@@ -11,7 +11,7 @@
 //!
 //! let scene = Scene::load("five_obstacles")?;
 //! let robot = SnakeModel::load(&scene.robot_urdf)?;
-//! let params = scene.planner_params(robot.link_radius(), robot.chord_allowance(), robot.min_radius());
+//! let params = scene.planner_params_for(&robot);
 //! let mut planner = GtvpPlanner::new(params)?;
 //!
 //! let plan = planner.plan(&scene.problem_at(100.0));

@@ -155,11 +155,7 @@ fn plan(scene: &str, at: f64, json: bool, robot: Option<std::path::PathBuf>) -> 
         );
     }
     let robot = SnakeModel::load(robot.as_deref().unwrap_or(&scene.robot_urdf))?;
-    let params = scene.planner_params(
-        robot.link_radius(),
-        robot.chord_allowance(),
-        robot.min_radius(),
-    );
+    let params = scene.planner_params_for(&robot);
     let mut planner = GtvpPlanner::new(params)
         .map_err(anyhow::Error::msg)
         .context("planner parameters")?;

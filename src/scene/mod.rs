@@ -19,6 +19,7 @@ use toml::Spanned;
 
 use crate::geometry::{Pose2, Shape, ShapeClass, Vec2};
 use crate::planner::{MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy};
+use crate::robot::SnakeModel;
 
 /// The unit lengths are written in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -213,6 +214,16 @@ impl Scene {
             self.task.end,
             self.task.end_direction,
             self.obstacles_at(t),
+        )
+    }
+
+    /// Planner parameters for `robot`: its link radius, chord allowance and
+    /// minimum radius in [`Self::planner_params`].
+    pub fn planner_params_for(&self, robot: &SnakeModel) -> PlannerParams {
+        self.planner_params(
+            robot.link_radius(),
+            robot.chord_allowance(),
+            robot.min_radius(),
         )
     }
 

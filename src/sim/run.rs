@@ -209,11 +209,7 @@ pub fn run(
         .clone()
         .unwrap_or_else(|| scene.robot_urdf.clone());
     let robot = SnakeModel::load(&urdf)?;
-    let params = scene.planner_params(
-        robot.link_radius(),
-        robot.chord_allowance(),
-        robot.min_radius(),
-    );
+    let params = scene.planner_params_for(&robot);
     let margin = params.margin;
     let planner = GtvpPlanner::new(params).map_err(RunError::Options)?;
     run_with(

@@ -12,11 +12,7 @@ use gtvp::scene::Scene;
 pub fn scene_and_planner(name: &str) -> (Scene, GtvpPlanner) {
     let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
     let robot = SnakeModel::load(&scene.robot_urdf).unwrap_or_else(|e| panic!("{e}"));
-    let params = scene.planner_params(
-        robot.link_radius(),
-        robot.chord_allowance(),
-        robot.min_radius(),
-    );
+    let params = scene.planner_params_for(&robot);
     (scene, GtvpPlanner::new(params).expect("valid parameters"))
 }
 
