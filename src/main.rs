@@ -5,10 +5,11 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 
-use gtvp::planner::GtvpPlanner;
+use gtvp::planner::{BaselineParams, PlannerKind};
 use gtvp::record::{Recorder, Sink};
 use gtvp::robot::SnakeModel;
 use gtvp::scene::{self, Scene};
+use gtvp::sim::controller::Adoption;
 use gtvp::sim::run::{Observer, RunOptions, StepView};
 use std::path::PathBuf;
 
@@ -38,6 +39,12 @@ enum Command {
         /// Robot URDF instead of the scene's.
         #[arg(long)]
         robot: Option<std::path::PathBuf>,
+        /// Planner: gtvp, rrt, rrt-connect or rrt-star.
+        #[arg(long, default_value = "gtvp", value_parser = parse_planner)]
+        planner: PlannerKind,
+        /// Seed of a sampling planner's random numbers.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
     },
     /// Simulate a scene: the snake follows the replanned path among the moving obstacles.
     Scene {
@@ -55,6 +62,16 @@ enum Command {
         /// Robot URDF instead of the scene's.
         #[arg(long)]
         robot: Option<PathBuf>,
+        /// Planner the controller replans with: gtvp, rrt, rrt-connect or rrt-star.
+        #[arg(long, default_value = "gtvp", value_parser = parse_planner)]
+        planner: PlannerKind,
+        /// Seed of a sampling planner's random numbers (same seed, same run).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// When a new plan is taken: `checked` (the body stays clear and does not
+        /// jump) or `always` (every feasible plan, the paper's protocol; unsafe).
+        #[arg(long, default_value = "checked", value_parser = parse_adoption)]
+        adopt: Adoption,
         /// Write the summary as JSON.
         #[arg(long)]
         summary: Option<PathBuf>,
@@ -102,13 +119,18 @@ fn run(cli: Cli) -> Result<ExitCode> {
             at,
             json,
             robot,
-        } => plan(&scene, at, json, robot),
+            planner,
+            seed,
+        } => plan(&scene, at, json, robot, planner, seed),
         Command::Scene {
             scene,
             duration,
             dt,
             replan_period,
             robot,
+            planner,
+            seed,
+            adopt,
             summary,
             trace,
             check,
@@ -123,6 +145,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 dt,
                 replan_period,
                 robot,
+                planner,
+                seed,
+                baseline: BaselineParams::default(),
+                adoption: adopt,
             };
             let sink = match (save, spawn, connect, no_record) {
                 (_, _, _, true) => None,
@@ -146,7 +172,22 @@ fn run(cli: Cli) -> Result<ExitCode> {
     }
 }
 
-fn plan(scene: &str, at: f64, json: bool, robot: Option<std::path::PathBuf>) -> Result<ExitCode> {
+fn parse_planner(s: &str) -> Result<PlannerKind, String> {
+    s.parse()
+}
+
+fn parse_adoption(s: &str) -> Result<Adoption, String> {
+    s.parse()
+}
+
+fn plan(
+    scene: &str,
+    at: f64,
+    json: bool,
+    robot: Option<std::path::PathBuf>,
+    kind: PlannerKind,
+    seed: u64,
+) -> Result<ExitCode> {
     let scene = Scene::load(scene)?;
     if !at.is_finite() || at < 0.0 || at > scene.duration {
         bail!(
@@ -156,11 +197,12 @@ fn plan(scene: &str, at: f64, json: bool, robot: Option<std::path::PathBuf>) -> 
     }
     let robot = SnakeModel::load(robot.as_deref().unwrap_or(&scene.robot_urdf))?;
     let params = scene.planner_params_for(&robot);
-    let mut planner = GtvpPlanner::new(params)
+    let mut planner = kind
+        .build(&params, &BaselineParams::default(), seed)
         .map_err(anyhow::Error::msg)
         .context("planner parameters")?;
     let started = std::time::Instant::now();
-    let plan = planner.plan(&scene.problem_at(at));
+    let plan = planner.plan(&scene.problem_at(at), 0.0);
     let micros = started.elapsed().as_secs_f64() * 1e6;
     let k = scene.units.from_si();
     let unit = scene.units.symbol();
@@ -173,7 +215,12 @@ fn plan(scene: &str, at: f64, json: bool, robot: Option<std::path::PathBuf>) -> 
         );
     } else {
         let m = &plan.metrics;
-        println!("scene {} at t = {at} s: {:?}", scene.name, plan.status);
+        println!(
+            "scene {} at t = {at} s, {}: {:?}",
+            scene.name,
+            kind.label(),
+            plan.status
+        );
         println!(
             "  margin {:.1} {unit}, certified clearance {:.1} {unit}",
             plan.margin * k,
@@ -186,7 +233,7 @@ fn plan(scene: &str, at: f64, json: bool, robot: Option<std::path::PathBuf>) -> 
                 m.min_radius * k,
                 m.continuity,
                 plan.pieces.len(),
-                planner.params().order
+                plan.pieces.first().map_or(0, |p| p.degree())
             );
         }
         for o in plan.obstacles.iter().filter(|o| o.blocking) {
@@ -256,7 +303,9 @@ fn simulate(
     let scene = Scene::load(name)?;
     // An empty save path stands for the default file.
     let sink = sink.map(|s| match s {
-        Sink::Save(p) if p.as_os_str().is_empty() => Sink::Save(gtvp::record::default_path(&scene)),
+        Sink::Save(p) if p.as_os_str().is_empty() => {
+            Sink::Save(gtvp::record::default_path(&scene, options.planner))
+        }
         other => other,
     });
     let mut recorder = match &sink {

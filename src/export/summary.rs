@@ -19,6 +19,7 @@ pub fn summary_json(s: &RunSummary, scene: &Scene) -> Value {
         "scene": s.scene,
         "robot": s.robot,
         "planner": s.planner,
+        "adoption": s.adoption,
         "units": scene.units.symbol(),
         "duration": s.duration,
         "dt": s.dt,
@@ -51,6 +52,7 @@ pub fn summary_json(s: &RunSummary, scene: &Scene) -> Value {
         "tip_to_end_max": s.tip_to_end_max.map(|d| d * k),
         "largest_deflection_rad": s.largest_deflection,
         "clamped_steps": s.clamped_steps,
+        "diverged_at": s.diverged_at,
         "wall_seconds": s.wall_seconds,
         "sim_seconds_per_wall_second": s.sim_seconds_per_wall_second,
         "check_failures": s.check_failures(),
@@ -65,7 +67,10 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
     let mut line = |a: &str, b: String| t.push_str(&format!("  {a:<28} {b}\n"));
     line(
         "scene / robot / planner",
-        format!("{} / {} / {}", s.scene, s.robot, s.planner),
+        format!(
+            "{} / {} / {} (adopting {:?} plans)",
+            s.scene, s.robot, s.planner, s.adoption
+        ),
     );
     line(
         "simulated",
@@ -158,6 +163,12 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
             s.clamped_steps
         ),
     );
+    if let Some(t0) = s.diverged_at {
+        line(
+            "PHYSICS DIVERGED",
+            format!("at t = {t0:.2} s (body crushed or flung away); the run stopped there"),
+        );
+    }
     line(
         "speed",
         format!(

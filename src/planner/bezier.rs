@@ -166,6 +166,21 @@ fn bernstein_or_zero(n: usize, i: isize, s: f64) -> f64 {
     }
 }
 
+/// Points along a chain of pieces, about `spacing` (m) apart or closer (each
+/// piece gets enough samples for its control polygon's length).
+pub fn sample_path(pieces: &[Bezier], spacing: f64) -> Vec<Vec2> {
+    let mut out = Vec::new();
+    for piece in pieces {
+        let hull: f64 = piece.points.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+        let n = ((hull / spacing).ceil() as usize).max(1);
+        let first = usize::from(!out.is_empty());
+        for i in first..=n {
+            out.push(piece.eval(i as f64 / n as f64));
+        }
+    }
+    out
+}
+
 /// Radius of curvature from first and second derivatives (Eq. 26); infinite on
 /// straight stretches.
 pub fn radius_of_curvature(d1: Vec2, d2: Vec2) -> f64 {

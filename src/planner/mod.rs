@@ -57,16 +57,21 @@
 //! chained in that order and left to certification.
 
 pub mod amplify;
+pub mod baseline;
 pub mod bezier;
 pub mod bspline;
 pub mod center;
 pub mod certify;
 pub mod features;
 pub mod gtvp;
+pub mod interface;
 pub mod outcome;
 pub mod problem;
+pub mod validity;
 
+pub use baseline::BaselineParams;
 pub use bezier::Bezier;
 pub use gtvp::GtvpPlanner;
+pub use interface::{PathPlanner, PlannerKind};
 pub use outcome::{Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanStatus, Repair};
-pub use problem::{MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy};
+pub use problem::{Bounds, MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy};

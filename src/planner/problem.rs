@@ -20,10 +20,14 @@ pub struct PlanningProblem {
     /// Unit vector d_end: the path arrives at `end` along it.
     pub end_direction: Vec2,
     pub obstacles: Vec<Obstacle>,
+    /// The workspace: sampling planners draw from it and every planner's
+    /// path must stay inside it (the validity rule of [`super::validity`]).
+    pub bounds: Bounds,
 }
 
 impl PlanningProblem {
-    /// Directions given as angles (radians, counter-clockwise from +x).
+    /// Directions given as angles (radians, counter-clockwise from +x); the
+    /// bounds are [`Bounds::around`] the start and end.
     pub fn new(
         start: Vec2,
         start_angle: f64,
@@ -37,7 +41,46 @@ impl PlanningProblem {
             end,
             end_direction: Vec2::new(end_angle.cos(), end_angle.sin()),
             obstacles,
+            bounds: Bounds::around(start, end),
         }
+    }
+
+    pub fn with_bounds(mut self, bounds: Bounds) -> Self {
+        self.bounds = bounds;
+        self
+    }
+}
+
+/// An axis-aligned box of the plane (m): OMPL's state-space bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    pub min: Vec2,
+    pub max: Vec2,
+}
+
+impl Bounds {
+    /// The box of `a` and `b`, padded on every side by half their distance
+    /// (at least 0.5 m): room for detours as wide as half the task.
+    pub fn around(a: Vec2, b: Vec2) -> Self {
+        let pad = ((a - b).norm() / 2.0).max(0.5);
+        let pad = Vec2::new(pad, pad);
+        Self {
+            min: a.inf(&b) - pad,
+            max: a.sup(&b) + pad,
+        }
+    }
+
+    pub fn contains(&self, p: Vec2) -> bool {
+        p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
+    }
+
+    pub fn size(&self) -> Vec2 {
+        self.max - self.min
+    }
+
+    pub fn area(&self) -> f64 {
+        let s = self.size();
+        s.x * s.y
     }
 }
 

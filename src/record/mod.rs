@@ -16,7 +16,7 @@ use std::path::PathBuf;
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
 use crate::geometry::Vec2;
-use crate::planner::PlanStatus;
+use crate::planner::{PlanStatus, PlannerKind};
 use crate::scene::Scene;
 use crate::sim::run::{Observer, StepView};
 
@@ -426,6 +426,10 @@ impl Observer for Recorder {
 }
 
 /// The default recording file of a scene.
-pub fn default_path(scene: &Scene) -> PathBuf {
-    PathBuf::from("recordings").join(format!("{}.rrd", scene.name))
+pub fn default_path(scene: &Scene, planner: PlannerKind) -> PathBuf {
+    let name = match planner {
+        PlannerKind::Gtvp => scene.name.clone(),
+        other => format!("{}_{}", scene.name, other.name()),
+    };
+    PathBuf::from("recordings").join(format!("{name}.rrd"))
 }

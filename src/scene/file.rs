@@ -47,6 +47,8 @@ pub struct TaskDef {
     pub safety_distance: Spanned<f64>,
     /// Speed at which the tip deploys along the path (scene units per second).
     pub deploy_speed: Option<Spanned<f64>>,
+    /// Workspace box `[[x_min, y_min], [x_max, y_max]]`; around start and end when absent.
+    pub bounds: Option<Spanned<[[f64; 2]; 2]>>,
 }
 
 #[derive(Debug, Deserialize)]

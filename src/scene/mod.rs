@@ -18,7 +18,9 @@ pub use motion::{Expression, MotionLaw};
 use toml::Spanned;
 
 use crate::geometry::{Pose2, Shape, ShapeClass, Vec2};
-use crate::planner::{MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy};
+use crate::planner::{
+    Bounds, MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy,
+};
 use crate::robot::SnakeModel;
 
 /// The unit lengths are written in.
@@ -61,6 +63,8 @@ pub struct Task {
     pub safety_distance: f64,
     /// m/s.
     pub deploy_speed: f64,
+    /// The workspace every planner's path must stay in.
+    pub bounds: Bounds,
 }
 
 /// An obstacle: its cross-section and how it moves.
@@ -215,6 +219,7 @@ impl Scene {
             self.task.end_direction,
             self.obstacles_at(t),
         )
+        .with_bounds(self.task.bounds)
     }
 
     /// Planner parameters for `robot`: its link radius, chord allowance and
@@ -330,7 +335,7 @@ impl Loader<'_> {
 
         let t = raw.task.get_ref();
         let item = "[task]";
-        let task = Task {
+        let mut task = Task {
             start: self.point(&t.start, item, "start", s)?,
             start_direction: self
                 .finite(&t.start_direction, item, "start_direction")?
@@ -353,6 +358,7 @@ impl Loader<'_> {
                 Some(v) => self.positive(v, item, "deploy_speed")? * s,
                 None => 0.2,
             },
+            bounds: Bounds::around(Vec2::zeros(), Vec2::zeros()),
         };
         if task.start == task.end {
             return Err(self
@@ -360,6 +366,34 @@ impl Loader<'_> {
                 .item(item)
                 .field("end"));
         }
+        task.bounds = match &t.bounds {
+            None => Bounds::around(task.start, task.end),
+            Some(b) => {
+                let [lo, hi] = *b.get_ref();
+                let bounds = Bounds {
+                    min: Vec2::new(lo[0], lo[1]) * s,
+                    max: Vec2::new(hi[0], hi[1]) * s,
+                };
+                let finite = lo.iter().chain(&hi).all(|v| v.is_finite());
+                let ordered = bounds.min.x < bounds.max.x && bounds.min.y < bounds.max.y;
+                if !(finite && ordered) {
+                    return Err(self
+                        .err(
+                            b.span(),
+                            "must be [[x_min, y_min], [x_max, y_max]] with min < max",
+                        )
+                        .item(item)
+                        .field("bounds"));
+                }
+                if !(bounds.contains(task.start) && bounds.contains(task.end)) {
+                    return Err(self
+                        .err(b.span(), "must contain `start` and `end`")
+                        .item(item)
+                        .field("bounds"));
+                }
+                bounds
+            }
+        };
 
         let urdf = raw.robot.get_ref().urdf.get_ref();
         let base = self.path.parent().unwrap_or(Path::new("."));

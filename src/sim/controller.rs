@@ -14,26 +14,8 @@
 use std::time::Instant;
 
 use crate::geometry::{Vec2, point_segment_distance, segment_shape_distance};
-use crate::planner::{Bezier, GtvpPlanner, Obstacle, Plan, PlanStatus, PlanningProblem};
+use crate::planner::{Bezier, Obstacle, PathPlanner, Plan, PlanStatus, PlanningProblem};
 use crate::robot::{ArcLengthPath, BodyTargets, FollowTheLeader, SnakeModel};
-
-/// The one interface through which the simulation knows a planner.
-pub trait PathPlanner {
-    fn name(&self) -> &str;
-    /// A plan for the problem at the current instant (certified, repaired or
-    /// infeasible), keeping `extra_margin` (m) more than the planner's own margin.
-    fn plan(&mut self, problem: &PlanningProblem, extra_margin: f64) -> Plan;
-}
-
-impl PathPlanner for GtvpPlanner {
-    fn name(&self) -> &str {
-        "gtvp"
-    }
-
-    fn plan(&mut self, problem: &PlanningProblem, extra_margin: f64) -> Plan {
-        self.plan_with_extra_margin(problem, extra_margin)
-    }
-}
 
 /// Margin retries per replan when the body placed on a plan is too close.
 const MARGIN_RETRIES: usize = 3;
@@ -64,6 +46,32 @@ pub struct Interval {
     pub end: Option<f64>,
 }
 
+/// When the controller takes a new plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Adoption {
+    /// Only when the body placed on it stays clear and no key node jumps
+    /// (the workbench's controller, described above).
+    #[default]
+    Checked,
+    /// Every feasible plan, at once (blended over 0.1 s): the paper's
+    /// protocol, where the manipulator follows whatever was planned. Shows
+    /// what a planner's paths do to the body; not a safe controller.
+    Always,
+}
+
+impl std::str::FromStr for Adoption {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "checked" => Ok(Adoption::Checked),
+            "always" => Ok(Adoption::Always),
+            other => Err(format!("unknown adoption `{other}`: use checked or always")),
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerConfig {
     /// Tip speed along the path when deploying (m/s).
@@ -75,6 +83,7 @@ pub struct ControllerConfig {
     pub hold_buffer: f64,
     /// Largest key-node displacement accepted when adopting a plan (m).
     pub jump_limit: f64,
+    pub adoption: Adoption,
 }
 
 /// What one replan did.
@@ -214,7 +223,10 @@ impl Controller {
             let s_tip = self.tip_on(&path);
             let candidate = self.mapping.targets(&path, s_tip);
             let clear = body_clearance(&candidate.realized, &problem.obstacles, self.link_radius);
-            if clear >= need || attempt == MARGIN_RETRIES {
+            if clear >= need
+                || attempt == MARGIN_RETRIES
+                || self.config.adoption == Adoption::Always
+            {
                 break (plan, Some(candidate), Some(path), s_tip, clear);
             }
             attempt += 1;
@@ -225,7 +237,8 @@ impl Controller {
         let mut adopted = false;
         if let (Some(candidate), Some(path)) = (candidate, path) {
             jump = max_displacement(&candidate.realized, &self.targets.realized);
-            if jump <= self.config.jump_limit && clear >= need {
+            let acceptable = jump <= self.config.jump_limit && clear >= need;
+            if acceptable || self.config.adoption == Adoption::Always {
                 self.pieces = plan.pieces.clone();
                 self.path = path;
                 self.s_tip = s_tip;

@@ -1,7 +1,7 @@
 //! The simulation: a rapier3d world with the snake and the obstacles, the
 //! controller that replans and drives the motors, and the measurements.
 //! The simulation knows the planner through one interface,
-//! [`controller::PathPlanner`].
+//! [`crate::planner::PathPlanner`].
 
 pub mod controller;
 pub mod measure;

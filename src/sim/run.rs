@@ -9,12 +9,16 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::controller::{Controller, ControllerConfig, Interval, Mode, PathPlanner, ReplanReport};
+use super::controller::{Adoption, Controller, ControllerConfig, Interval, Mode, ReplanReport};
 use super::measure::{Measurement, measure};
 use super::world::{SimError, SimWorld};
-use crate::planner::{GtvpPlanner, PlanStatus};
+use crate::planner::{BaselineParams, PathPlanner, PlanStatus, PlannerKind};
 use crate::robot::{RobotError, SnakeModel};
 use crate::scene::Scene;
+
+/// A simulated joint this far past its limit (rad) means the physics diverged:
+/// the springs are capped at the joint effort and cannot push it there.
+const DIVERGED_JOINT_EXCESS: f64 = 0.5;
 
 /// Overrides of the scene's timing and robot.
 #[derive(Debug, Clone, Default)]
@@ -23,6 +27,13 @@ pub struct RunOptions {
     pub dt: Option<f64>,
     pub replan_period: Option<f64>,
     pub robot: Option<PathBuf>,
+    /// Which planner the controller replans with (GTVP by default).
+    pub planner: PlannerKind,
+    /// Seed of a sampling planner's generator.
+    pub seed: u64,
+    pub baseline: BaselineParams,
+    /// When the controller takes a new plan.
+    pub adoption: Adoption,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -107,6 +118,7 @@ pub struct RunSummary {
     pub scene: String,
     pub robot: String,
     pub planner: String,
+    pub adoption: Adoption,
     pub duration: f64,
     pub dt: f64,
     pub replan_period: f64,
@@ -144,6 +156,10 @@ pub struct RunSummary {
     /// Largest joint deflection the paths asked for (rad), and steps with clamped targets.
     pub largest_deflection: f64,
     pub clamped_steps: usize,
+    /// When the physics diverged (a link flung away or a joint far past its
+    /// limit, which happens when a kinematic obstacle crushes the body): the
+    /// run stops there.
+    pub diverged_at: Option<f64>,
     pub wall_seconds: f64,
     pub sim_seconds_per_wall_second: f64,
 }
@@ -152,6 +168,11 @@ impl RunSummary {
     /// Why `--check` fails, if it does.
     pub fn check_failures(&self) -> Vec<String> {
         let mut out = Vec::new();
+        if let Some(t) = self.diverged_at {
+            out.push(format!(
+                "the physics diverged at t = {t:.2} s (the body was crushed or flung away); the run stopped there"
+            ));
+        }
         if self.min_clearance.value < self.safety_distance {
             out.push(format!(
                 "clearance {:.1} mm at t = {:.2} s is below the safety distance {:.1} mm",
@@ -192,7 +213,8 @@ pub fn run(
     if let Some(p) = options.replan_period {
         scene.replan_period = p;
     }
-    let duration = options.duration.unwrap_or(scene.duration);
+    scene.duration = options.duration.unwrap_or(scene.duration);
+    let duration = scene.duration;
     for (name, v) in [
         ("--duration", duration),
         ("--dt", scene.dt),
@@ -211,29 +233,33 @@ pub fn run(
     let robot = SnakeModel::load(&urdf)?;
     let params = scene.planner_params_for(&robot);
     let margin = params.margin;
-    let planner = GtvpPlanner::new(params).map_err(RunError::Options)?;
+    let planner = options
+        .planner
+        .build(&params, &options.baseline, options.seed)
+        .map_err(RunError::Options)?;
     run_with(
         &scene,
-        duration,
         &robot,
         &urdf,
-        Box::new(planner),
+        planner,
         margin,
+        options.adoption,
         observers,
     )
 }
 
-/// Run with a given planner.
+/// Run `scene` over its duration with a given planner.
 pub fn run_with(
     scene: &Scene,
-    duration: f64,
     robot: &SnakeModel,
     urdf: &Path,
     planner: Box<dyn PathPlanner>,
     margin: f64,
+    adoption: Adoption,
     observers: &mut [&mut dyn Observer],
 ) -> Result<RunSummary, RunError> {
     let started = Instant::now();
+    let duration = scene.duration;
     let mut world = SimWorld::new(scene, robot, urdf)?;
     let config = ControllerConfig {
         deploy_speed: scene.task.deploy_speed,
@@ -241,6 +267,7 @@ pub fn run_with(
         safety_distance: scene.task.safety_distance,
         hold_buffer: 0.02,
         jump_limit: 0.03,
+        adoption,
     };
     let mut controller = Controller::new(
         planner,
@@ -259,6 +286,7 @@ pub fn run_with(
         scene: scene.name.clone(),
         robot: robot.name.clone(),
         planner: planner_name,
+        adoption,
         duration,
         dt: scene.dt,
         replan_period: every as f64 * scene.dt,
@@ -287,6 +315,7 @@ pub fn run_with(
         tip_to_end_max: None,
         largest_deflection: 0.0,
         clamped_steps: 0,
+        diverged_at: None,
         wall_seconds: 0.0,
         sim_seconds_per_wall_second: 0.0,
     };
@@ -295,6 +324,8 @@ pub fn run_with(
     let mut error_sq = 0.0;
     let mut error_n = 0usize;
     let mut actual = vec![0.0; robot.joints.len() + 1];
+    // No link of an intact body gets farther from x_start than this.
+    let reach = 2.0 * (robot.body_length() + (scene.task.end - scene.task.start).norm());
     for step in 1..=steps {
         let t = step as f64 * scene.dt;
         world.move_obstacles(scene, t);
@@ -321,6 +352,22 @@ pub fn run_with(
         actual[0] = world.joint_position(&world.feed);
         for (i, j) in world.joints.iter().enumerate() {
             actual[i + 1] = world.joint_position(j);
+        }
+        // Past this the measurements mean nothing: stop before recording the step, and say when.
+        let far = m
+            .link_axes
+            .iter()
+            .flat_map(|(a, b)| [a, b])
+            .map(|p| (p - scene.task.start).norm())
+            .fold(0.0, f64::max);
+        let excess = actual[1..]
+            .iter()
+            .zip(&robot.joints)
+            .map(|(a, j)| (a - j.upper).max(j.lower - a))
+            .fold(0.0, f64::max);
+        if far > reach || excess > DIVERGED_JOINT_EXCESS || !far.is_finite() {
+            s.diverged_at = Some(t);
+            break;
         }
         for (i, (a, j)) in actual[1..].iter().zip(&robot.joints).enumerate() {
             let e = (a - q[i + 1]).abs();

@@ -1,0 +1,169 @@
+//! The validity rule every planner's path is held to (OMPL's
+//! `StateValidityChecker` and `MotionValidator`, for a planar centre line):
+//! the path runs from x_start to x_end, stays inside the problem's bounds,
+//! and keeps a centre-line clearance of at least the margin from every
+//! obstacle, over the whole continuous path, not only at samples.
+//!
+//! [`check_path`] judges a finished path of Bezier pieces (a polyline is a
+//! chain of degree-1 pieces): the clearance is the certified lower bound of
+//! [`certify`](super::certify), which is exact for straight pieces.
+//! [`Checker`] answers the sampling planners' point and segment queries with
+//! exact distances, skipping obstacles whose bounding circle is far enough.
+
+use super::bezier::Bezier;
+use super::certify::certify_all;
+use super::problem::{Bounds, PlanningProblem};
+use crate::geometry::{
+    Vec2, WorldShape, point_segment_distance, point_shape_distance, segment_shape_distance,
+};
+
+/// End points may miss x_start and x_end by this much (m): rounding only.
+const END_TOLERANCE: f64 = 1e-9;
+/// Certified bounds are tight to this (m).
+const TOLERANCE: f64 = 1e-5;
+
+/// The verdict on one path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathCheck {
+    /// Certified lower bound of the centre line's clearance (m).
+    pub clearance: f64,
+    /// Every point of the path lies inside the bounds (the control points do:
+    /// each piece lies in their hull).
+    pub inside_bounds: bool,
+    /// The path starts at x_start and ends at x_end.
+    pub connects: bool,
+    pub margin: f64,
+}
+
+impl PathCheck {
+    pub fn is_valid(&self) -> bool {
+        self.inside_bounds && self.connects && self.clearance >= self.margin
+    }
+
+    /// What is wrong, for a refusal or a test message.
+    pub fn fault(&self) -> Option<String> {
+        if !self.connects {
+            Some("the path does not run from x_start to x_end".into())
+        } else if !self.inside_bounds {
+            Some("the path leaves the workspace bounds".into())
+        } else if self.clearance < self.margin {
+            Some(format!(
+                "centre-line clearance {:.1} mm is below the margin {:.1} mm",
+                self.clearance * 1e3,
+                self.margin * 1e3
+            ))
+        } else {
+            None
+        }
+    }
+}
+
+/// Judge `pieces` against `problem` with `margin` (m).
+pub fn check_path(pieces: &[Bezier], problem: &PlanningProblem, margin: f64) -> PathCheck {
+    let (Some(first), Some(last)) = (pieces.first(), pieces.last()) else {
+        return PathCheck {
+            clearance: f64::NEG_INFINITY,
+            inside_bounds: false,
+            connects: false,
+            margin,
+        };
+    };
+    let chained = pieces
+        .windows(2)
+        .all(|w| (w[0].points[w[0].degree()] - w[1].points[0]).norm() <= END_TOLERANCE);
+    let connects = chained
+        && (first.points[0] - problem.start).norm() <= END_TOLERANCE
+        && (last.points[last.degree()] - problem.end).norm() <= END_TOLERANCE;
+    let inside_bounds = pieces
+        .iter()
+        .flat_map(|p| &p.points)
+        .all(|q| problem.bounds.contains(*q));
+    let clearance = certify_all(
+        pieces,
+        problem.obstacles.iter().map(|o| &o.shape),
+        TOLERANCE,
+        margin,
+    )
+    .iter()
+    .map(|b| b.lower)
+    .fold(f64::INFINITY, f64::min);
+    PathCheck {
+        clearance,
+        inside_bounds,
+        connects,
+        margin,
+    }
+}
+
+/// Point and segment queries against one problem's obstacles and bounds.
+#[derive(Debug, Clone)]
+pub struct Checker<'a> {
+    shapes: Vec<(&'a WorldShape, Vec2, f64)>,
+    bounds: Bounds,
+    margin: f64,
+}
+
+impl<'a> Checker<'a> {
+    pub fn new(problem: &'a PlanningProblem, margin: f64) -> Self {
+        let shapes = problem
+            .obstacles
+            .iter()
+            .map(|o| {
+                let (c, r) = o.shape.bounding_circle();
+                (&o.shape, c, r)
+            })
+            .collect();
+        Self {
+            shapes,
+            bounds: problem.bounds,
+            margin,
+        }
+    }
+
+    pub fn margin(&self) -> f64 {
+        self.margin
+    }
+
+    pub fn bounds(&self) -> Bounds {
+        self.bounds
+    }
+
+    /// Exact clearance of a point to the nearest obstacle (m; 0 inside one).
+    pub fn point_clearance(&self, p: Vec2) -> f64 {
+        self.shapes
+            .iter()
+            .map(|(s, _, _)| point_shape_distance(p, s))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// `p` is inside the bounds and at least `clearance` from every obstacle.
+    pub fn point_free(&self, p: Vec2, clearance: f64) -> bool {
+        self.bounds.contains(p)
+            && self.shapes.iter().all(|(s, c, r)| {
+                (p - c).norm() - r >= clearance || point_shape_distance(p, s) >= clearance
+            })
+    }
+
+    /// The segment `ab` is inside the bounds (the box is convex: its end
+    /// points are) and keeps the margin from every obstacle, exactly.
+    pub fn segment_free(&self, a: Vec2, b: Vec2) -> bool {
+        self.bounds.contains(a)
+            && self.bounds.contains(b)
+            && self.shapes.iter().all(|(s, c, r)| {
+                point_segment_distance(*c, a, b) - r >= self.margin
+                    || segment_shape_distance(a, b, s) >= self.margin
+            })
+    }
+
+    /// Exact clearance of a polyline to the nearest obstacle (m).
+    pub fn polyline_clearance(&self, points: &[Vec2]) -> f64 {
+        points
+            .windows(2)
+            .flat_map(|w| {
+                self.shapes
+                    .iter()
+                    .map(move |(s, _, _)| segment_shape_distance(w[0], w[1], s))
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+}
