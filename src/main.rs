@@ -98,6 +98,30 @@ enum Command {
         #[arg(long)]
         no_record: bool,
     },
+    /// Compare GTVP with RRT, RRT-Connect and RRT* (the paper's Tables 1-2 and
+    /// Figures 9, 13, 14): writes tables, SVG plots, results.json and report.md.
+    Compare {
+        /// Scene name (scenes/NAME.toml) or path.
+        scene: String,
+        /// Window of the comparison, START..END in seconds (default: the scene's last 10 s).
+        #[arg(long, value_parser = parse_window)]
+        window: Option<(f64, f64)>,
+        /// Plans per method at the window's end (Figure 14).
+        #[arg(long, default_value_t = 50)]
+        runs: usize,
+        /// Seed of the sampling planners' random numbers.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output directory (default: compare/SCENE).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Robot URDF instead of the scene's.
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        /// RRT* samples per plan.
+        #[arg(long, default_value_t = BaselineParams::default().star_samples)]
+        star_samples: usize,
+    },
     /// List the scenes.
     Scenes,
 }
@@ -159,6 +183,42 @@ fn run(cli: Cli) -> Result<ExitCode> {
             };
             simulate(&scene, &options, summary, trace, check, quiet, sink)
         }
+        Command::Compare {
+            scene,
+            window,
+            runs,
+            seed,
+            out,
+            robot,
+            star_samples,
+        } => {
+            let scene = Scene::load(&scene)?;
+            let window = window.unwrap_or(((scene.duration - 10.0).max(0.0), scene.duration));
+            let out = out.unwrap_or_else(|| PathBuf::from("compare").join(&scene.name));
+            let options = gtvp::compare::CompareOptions {
+                window,
+                runs,
+                seed,
+                out: out.clone(),
+                robot,
+                baseline: BaselineParams {
+                    star_samples,
+                    ..BaselineParams::default()
+                },
+            };
+            let started = std::time::Instant::now();
+            let r = gtvp::compare::compare(&scene, &options, &mut |stage| {
+                eprintln!("[{:6.1} s] {stage}", started.elapsed().as_secs_f64());
+            })?;
+            println!("{}", gtvp::compare::report::table1(&r));
+            println!("{}", gtvp::compare::report::table2(&r));
+            println!(
+                "wrote {} in {}",
+                gtvp::compare::FILES.join(", "),
+                out.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Scenes => {
             for (name, path) in scene::list() {
                 let line = match Scene::load(&path.display().to_string()) {
@@ -178,6 +238,18 @@ fn parse_planner(s: &str) -> Result<PlannerKind, String> {
 
 fn parse_adoption(s: &str) -> Result<Adoption, String> {
     s.parse()
+}
+
+fn parse_window(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once("..")
+        .ok_or_else(|| format!("`{s}`: write the window as START..END in seconds, e.g. 90..100"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("`{s}`: `{v}` is not a number of seconds"))
+    };
+    Ok((parse(a)?, parse(b)?))
 }
 
 fn plan(
