@@ -55,6 +55,12 @@
 //! joints). Obstacles are passed in the order of their O0 along the line; two
 //! blocking obstacles that overlap along the line on opposite sides are
 //! chained in that order and left to certification.
+//!
+//! # Beside GTVP
+//! [`interface`] is the one trait every planner implements (the simulation
+//! and the comparison know planners only through it); [`validity`] is the
+//! one rule every path is judged by; [`baseline`] holds the sampling planners
+//! of the paper's comparison (RRT, RRT-Connect, RRT*).
 
 pub mod amplify;
 pub mod baseline;

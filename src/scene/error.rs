@@ -9,7 +9,7 @@ pub struct SceneError {
     pub path: PathBuf,
     /// 1-based line and column.
     pub position: Option<(u32, u32)>,
-    /// e.g. "obstacle `star`", "[task]".
+    /// e.g. "obstacle `star`", "\[task\]".
     pub item: Option<String>,
     pub field: Option<String>,
     pub message: String,

@@ -9,7 +9,10 @@
 //! least `safety_distance + hold_buffer` clear of every obstacle, and else
 //! retreats along its own path (feeding backwards, follow-the-leader in
 //! reverse) until it is clear again; it redeploys as soon as a plan can be
-//! adopted. Each hold and retreat is recorded as an interval.
+//! adopted. Each hold and retreat is recorded as an interval. That is
+//! [`Adoption::Checked`], the default; [`Adoption::Always`] takes every
+//! feasible plan, as the paper's manipulator does, to show what a planner's
+//! paths do to the body.
 
 use std::time::Instant;
 
@@ -203,7 +206,7 @@ impl Controller {
     /// closer than `safety_distance + hold_buffer` although the path keeps its
     /// margin (the links, chords of the path, cut across a narrow detour), the
     /// planner is asked again with the margin raised by the shortfall, up to
-    /// [`MARGIN_RETRIES`] times; the raise is remembered and relaxes over ticks.
+    /// `MARGIN_RETRIES` times; the raise is remembered and relaxes over ticks.
     pub fn replan(&mut self, problem: &PlanningProblem) -> ReplanReport {
         let started = Instant::now();
         let need = self.config.safety_distance + self.config.hold_buffer;
