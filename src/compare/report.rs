@@ -408,7 +408,7 @@ pub fn report(r: &CompareResults) -> String {
     }
     let _ = writeln!(
         s,
-        "\nThe paper (Section 6.2, Figure 14; i5-6500, MATLAB) reports mean plan times at t = 100 s of \
+        "\nThe paper (Section 6.2, Figure 14; an i5-6500 with 4 GB) reports mean plan times at t = 100 s of \
          0.008 s (RRT), 0.5992 s (Q-RRT*), 1.6136 s (MDA+RRT) and 0.0934 s (GTVP). Its Q-RRT* and \
          MDA+RRT are represented here by RRT* and RRT-Connect, their well-documented relatives.\n"
     );
