@@ -284,3 +284,29 @@ fn bad_scene_flags_and_robots_for_a_run() {
         "{e}"
     );
 }
+
+#[test]
+fn an_unknown_planner_or_adoption_names_the_choices_and_exits_with_1() {
+    for (args, expect) in [
+        (
+            vec!["scene", "five_obstacles", "--planner", "prm"],
+            "use one of gtvp, rrt, rrt-connect, rrt-star",
+        ),
+        (
+            vec!["plan", "five_obstacles", "--planner", "rrt*"],
+            "use one of gtvp, rrt, rrt-connect, rrt-star",
+        ),
+        (
+            vec!["scene", "five_obstacles", "--adopt", "sometimes"],
+            "use checked or always",
+        ),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_gtvp"))
+            .args(&args)
+            .output()
+            .expect("runs");
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+}
