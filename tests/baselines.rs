@@ -105,9 +105,8 @@ fn baselines_pass_the_validity_rule_on_five_obstacles_from_90_to_100_s() {
     let scene = Scene::load("five_obstacles").unwrap_or_else(|e| panic!("{e}"));
     for kind in BASELINES {
         let mut p = planner(&scene, kind, 3);
-        // Every tick for the fast ones; RRT* (3000 samples a plan) every 0.5 s.
-        let step = if kind == PlannerKind::RrtStar { 5 } else { 1 };
-        for i in (0..=100).step_by(step) {
+        // Every replan tick of the window.
+        for i in 0..=100 {
             let t = 90.0 + i as f64 * 0.1;
             assert_valid(
                 p.as_mut(),
