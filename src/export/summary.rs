@@ -3,6 +3,7 @@
 use serde_json::{Value, json};
 
 use crate::scene::Scene;
+use crate::sim::controller::Adoption;
 use crate::sim::run::{Minimum, RunSummary};
 
 fn minimum(m: &Minimum, k: f64) -> Value {
@@ -68,8 +69,14 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
     line(
         "scene / robot / planner",
         format!(
-            "{} / {} / {} (adopting {:?} plans)",
-            s.scene, s.robot, s.planner, s.adoption
+            "{} / {} / {} (adoption: {})",
+            s.scene,
+            s.robot,
+            s.planner,
+            match s.adoption {
+                Adoption::Checked => "checked",
+                Adoption::Always => "always",
+            }
         ),
     );
     line(
