@@ -178,3 +178,36 @@ fn recording_does_not_change_the_run() {
     };
     assert_eq!(read(&a), read(&b));
 }
+
+#[test]
+fn a_baseline_recording_shows_the_obstacles_too() {
+    // A sampling planner's plan has no GTVP points; the obstacles are drawn all the same.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let rrd = dir.join("five_obstacles_rrt.rrd");
+    let rrd_s = rrd.to_str().expect("utf-8");
+    gtvp(&[
+        "scene",
+        "five_obstacles",
+        "--planner",
+        "rrt",
+        "--duration",
+        "1",
+        "--quiet",
+        "--save",
+        rrd_s,
+    ]);
+    let reader = std::io::BufReader::new(std::fs::File::open(&rrd).expect("the recording exists"));
+    let mut entities = BTreeSet::new();
+    for msg in DecoderApp::decode_lazy(reader) {
+        if let LogMsg::ArrowMsg(_, arrow) = msg.expect("a valid message") {
+            let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
+            entities.insert(chunk.entity_path().to_string());
+        }
+    }
+    for name in ["circle", "rectangle", "triangle", "star", "L"] {
+        let path = format!("/world/obstacles/{name}");
+        assert!(entities.contains(&path), "{path} missing: {entities:?}");
+        assert!(!entities.contains(&format!("{path}/feature_points")));
+    }
+    assert!(entities.contains("/world/path"));
+}

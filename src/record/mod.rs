@@ -312,14 +312,9 @@ impl Recorder {
                 .log("planner", &rerun::TextLog::new(text).with_level(level))?;
         }
 
-        // Obstacles as wireframe prisms at their current poses, with their GTVP points.
-        for (i, (o, report)) in v
-            .scene
-            .obstacles_at(t)
-            .iter()
-            .zip(&plan.obstacles)
-            .enumerate()
-        {
+        // Obstacles as wireframe prisms at their current poses, with the GTVP
+        // points when the plan has them (a sampling planner's plan does not).
+        for (i, o) in v.scene.obstacles_at(t).iter().enumerate() {
             let h = self.heights.get(i).copied().unwrap_or(0.1) / 2.0;
             let ring = outline(&o.shape);
             let bottom: Vec<[f32; 3]> = ring.iter().map(|p| p3(*p, -h)).collect();
@@ -329,37 +324,35 @@ impl Recorder {
                 strips.extend(ring.iter().map(|p| vec![p3(*p, -h), p3(*p, h)]));
             }
             let path = format!("world/obstacles/{}", o.name);
+            let c = colour(i);
             self.rec.log(
                 path.as_str(),
                 &rerun::LineStrips3D::new(strips)
-                    .with_colors([colour(i)])
+                    .with_colors([c])
                     .with_radii([0.002]),
             )?;
-            let pts = |v: &[Vec2]| -> Vec<[f32; 3]> { v.iter().map(|p| p3(*p, 0.0)).collect() };
-            let c = colour(i);
-            self.rec.log(
-                format!("{path}/feature_points"),
-                &rerun::Points3D::new(pts(&report.feature_points))
-                    .with_colors([c])
-                    .with_radii([0.006]),
-            )?;
-            self.rec.log(
-                format!("{path}/amplified_points"),
-                &rerun::Points3D::new(pts(&report.amplified_points))
-                    .with_colors([c])
-                    .with_radii([0.008]),
-            )?;
-            self.rec.log(
-                format!("{path}/fuzzy_center"),
-                &rerun::Points3D::new([p3(report.fuzzy_center, 0.0)])
-                    .with_colors([c])
-                    .with_radii([0.01]),
-            )?;
-            let o0: Vec<[f32; 3]> = report.center_point.iter().map(|p| p3(*p, 0.0)).collect();
-            self.rec.log(
-                format!("{path}/center_point"),
-                &rerun::Points3D::new(o0).with_colors([c]).with_radii([0.01]),
-            )?;
+            let Some(report) = plan.obstacles.iter().find(|r| r.name == o.name) else {
+                continue;
+            };
+            let points = [
+                ("feature_points", report.feature_points.clone(), 0.006),
+                ("amplified_points", report.amplified_points.clone(), 0.008),
+                ("fuzzy_center", vec![report.fuzzy_center], 0.01),
+                (
+                    "center_point",
+                    report.center_point.into_iter().collect(),
+                    0.01,
+                ),
+            ];
+            for (name, v, radius) in points {
+                let v: Vec<[f32; 3]> = v.iter().map(|p| p3(*p, 0.0)).collect();
+                self.rec.log(
+                    format!("{path}/{name}"),
+                    &rerun::Points3D::new(v)
+                        .with_colors([c])
+                        .with_radii([radius]),
+                )?;
+            }
         }
 
         // The path the body follows, and the latest plan's control polygon.
