@@ -124,18 +124,6 @@ impl<'a> Checker<'a> {
         self.margin
     }
 
-    pub fn bounds(&self) -> Bounds {
-        self.bounds
-    }
-
-    /// Exact clearance of a point to the nearest obstacle (m; 0 inside one).
-    pub fn point_clearance(&self, p: Vec2) -> f64 {
-        self.shapes
-            .iter()
-            .map(|(s, _, _)| point_shape_distance(p, s))
-            .fold(f64::INFINITY, f64::min)
-    }
-
     /// `p` is inside the bounds and at least `clearance` from every obstacle.
     pub fn point_free(&self, p: Vec2, clearance: f64) -> bool {
         self.bounds.contains(p)
@@ -153,17 +141,5 @@ impl<'a> Checker<'a> {
                 point_segment_distance(*c, a, b) - r >= self.margin
                     || segment_shape_distance(a, b, s) >= self.margin
             })
-    }
-
-    /// Exact clearance of a polyline to the nearest obstacle (m).
-    pub fn polyline_clearance(&self, points: &[Vec2]) -> f64 {
-        points
-            .windows(2)
-            .flat_map(|w| {
-                self.shapes
-                    .iter()
-                    .map(move |(s, _, _)| segment_shape_distance(w[0], w[1], s))
-            })
-            .fold(f64::INFINITY, f64::min)
     }
 }

@@ -369,12 +369,12 @@ pub fn run_with(
             s.diverged_at = Some(t);
             break;
         }
-        for (i, (a, j)) in actual[1..].iter().zip(&robot.joints).enumerate() {
-            let e = (a - q[i + 1]).abs();
+        s.joint_limit_excess = s.joint_limit_excess.max(excess);
+        for (a, target) in actual[1..].iter().zip(&q[1..]) {
+            let e = (a - target).abs();
             s.joint_error_max = s.joint_error_max.max(e);
             error_sq += e * e;
             error_n += 1;
-            s.joint_limit_excess = s.joint_limit_excess.max(a - j.upper).max(j.lower - a);
         }
         let targets = controller.targets();
         s.largest_deflection = s.largest_deflection.max(targets.largest_deflection);
