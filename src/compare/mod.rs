@@ -245,6 +245,8 @@ pub struct CompareResults {
     pub runs: usize,
     pub seed: u64,
     pub margin_mm: f64,
+    /// GTVP's Bezier order in the comparison (Table 2 varies it).
+    pub order: usize,
     pub safety_distance_mm: f64,
     /// The robot's joint limit and the smallest radius it bends to.
     pub joint_limit_deg: f64,
@@ -370,6 +372,7 @@ pub fn compare(
         runs: options.runs,
         seed: options.seed,
         margin_mm: params.margin * 1e3,
+        order: params.order,
         safety_distance_mm: scene.task.safety_distance * 1e3,
         joint_limit_deg: robot.max_deflection().to_degrees(),
         robot_min_radius_mm: robot.min_radius() * 1e3,
@@ -410,11 +413,15 @@ fn end_runs(
         let started = Instant::now();
         let plan = planner.plan(&problem, 0.0);
         let us = started.elapsed().as_secs_f64() * 1e6;
-        let valid =
-            plan.is_feasible() && check_path(&plan.pieces, &problem, plan.margin).is_valid();
+        let valid = is_valid(&plan, &problem);
         out.push((us, valid.then_some(plan.metrics.length * 1e3)));
     }
     Ok(out)
+}
+
+/// A returned path that the shared validity rule accepts.
+fn is_valid(plan: &Plan, problem: &crate::planner::PlanningProblem) -> bool {
+    plan.is_feasible() && check_path(&plan.pieces, problem, plan.margin).is_valid()
 }
 
 /// The replan ticks of `0..=end` every `period`.
@@ -469,11 +476,8 @@ fn window_plans(
             robot,
             &mut previous,
         );
-        if let Some(&at) = snapshot_at
-            .iter()
-            .find(|&&at| (at - t).abs() < period / 2.0 && snapshots.len() < SNAPSHOTS)
-            && snapshots.iter().all(|s: &Snapshot| s.t != at)
-        {
+        // Ticks are a period apart: at most one is this close to an instant.
+        if snapshot_at.iter().any(|at| (at - t).abs() < period / 2.0) {
             snapshots.push(snapshot(t, &plan));
         }
         ticks.push(tick);
@@ -696,8 +700,7 @@ fn order_run(
         let started = Instant::now();
         let plan = planner.plan(&problem);
         times.push(started.elapsed().as_secs_f64() * 1e6);
-        let valid =
-            plan.is_feasible() && check_path(&plan.pieces, &problem, plan.margin).is_valid();
+        let valid = is_valid(&plan, &problem);
         match plan.status {
             _ if !valid => infeasible.push(t),
             PlanStatus::Certified => certified += 1,

@@ -147,7 +147,7 @@ pub fn plan_times(r: &CompareResults, path: &Path, window: bool) -> Result<(), S
             .map_err(text)?;
         chart
             .draw_series(std::iter::once(Text::new(
-                micros(s.median),
+                super::report::time(s.median),
                 (x + 0.28, s.median),
                 (FONT, 13),
             )))
@@ -163,32 +163,13 @@ pub fn plan_times(r: &CompareResults, path: &Path, window: bool) -> Result<(), S
     root.present().map_err(text)
 }
 
-fn micros(us: f64) -> String {
-    if us >= 1e4 {
-        format!("{:.1} ms", us / 1e3)
-    } else if us >= 1e3 {
-        format!("{:.2} ms", us / 1e3)
-    } else {
-        format!("{us:.1} µs")
-    }
-}
-
 /// An obstacle's outline in mm (a circle as a 72-gon).
 fn outline(shape: &WorldShape) -> Vec<(f64, f64)> {
-    match shape {
-        WorldShape::Circle { center, radius } => (0..72)
-            .map(|i| {
-                let a = i as f64 * std::f64::consts::TAU / 72.0;
-                (
-                    (center.x + radius * a.cos()) * 1e3,
-                    (center.y + radius * a.sin()) * 1e3,
-                )
-            })
-            .collect(),
-        WorldShape::Polygon { vertices, .. } => {
-            vertices.iter().map(|v| (v.x * 1e3, v.y * 1e3)).collect()
-        }
-    }
+    shape
+        .outline(72)
+        .iter()
+        .map(|p| (p.x * 1e3, p.y * 1e3))
+        .collect()
 }
 
 /// Figure 13 (all methods) or Figures 10-12 (`only` one baseline): the

@@ -17,7 +17,8 @@ fn num(v: f64, digits: usize) -> String {
     }
 }
 
-fn time(us: f64) -> String {
+/// A duration in µs, as µs or ms.
+pub(super) fn time(us: f64) -> String {
     if !us.is_finite() {
         "–".into()
     } else if us >= 1e4 {
@@ -40,13 +41,7 @@ fn spread(s: &Stats, digits: usize) -> String {
 
 fn path_type(m: &MethodResults, r: &CompareResults) -> String {
     match m.method {
-        PlannerKind::Gtvp => format!(
-            "Bezier pieces of order {} (clamped B-spline), G2",
-            r.orders
-                .iter()
-                .find(|o| o.order == 5)
-                .map_or(5, |o| o.order)
-        ),
+        PlannerKind::Gtvp => format!("Bezier pieces of order {} (clamped B-spline), G2", r.order),
         _ => "polyline (G0 corners)".into(),
     }
 }

@@ -176,6 +176,24 @@ impl WorldShape {
         }
     }
 
+    /// The boundary as a closed ring of points (the first repeated at the
+    /// end), a circle as a `circle_segments`-gon: for drawing.
+    pub fn outline(&self, circle_segments: usize) -> Vec<Vec2> {
+        match self {
+            WorldShape::Circle { center, radius } => (0..=circle_segments)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / circle_segments as f64;
+                    center + Vec2::new(a.cos(), a.sin()) * *radius
+                })
+                .collect(),
+            WorldShape::Polygon { vertices, .. } => {
+                let mut v = vertices.clone();
+                v.extend(vertices.first());
+                v
+            }
+        }
+    }
+
     /// Centre and radius of a disc containing the shape (for cheap rejection).
     pub fn bounding_circle(&self) -> (Vec2, f64) {
         match self {

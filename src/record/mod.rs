@@ -65,25 +65,6 @@ fn p3(p: Vec2, z: f64) -> [f32; 3] {
     [p.x as f32, p.y as f32, z as f32]
 }
 
-/// The outline of a shape as world points (a circle as a 48-gon).
-fn outline(shape: &crate::geometry::WorldShape) -> Vec<Vec2> {
-    match shape {
-        crate::geometry::WorldShape::Circle { center, radius } => (0..=48)
-            .map(|i| {
-                let a = std::f64::consts::TAU * i as f64 / 48.0;
-                center + Vec2::new(a.cos(), a.sin()) * *radius
-            })
-            .collect(),
-        crate::geometry::WorldShape::Polygon { vertices, .. } => {
-            let mut v = vertices.clone();
-            if let Some(first) = vertices.first() {
-                v.push(*first);
-            }
-            v
-        }
-    }
-}
-
 #[derive(Default)]
 struct Columns {
     times: Vec<f64>,
@@ -316,7 +297,7 @@ impl Recorder {
         // points when the plan has them (a sampling planner's plan does not).
         for (i, o) in v.scene.obstacles_at(t).iter().enumerate() {
             let h = self.heights.get(i).copied().unwrap_or(0.1) / 2.0;
-            let ring = outline(&o.shape);
+            let ring = o.shape.outline(48);
             let bottom: Vec<[f32; 3]> = ring.iter().map(|p| p3(*p, -h)).collect();
             let top: Vec<[f32; 3]> = ring.iter().map(|p| p3(*p, h)).collect();
             let mut strips = vec![bottom, top];
