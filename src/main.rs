@@ -40,7 +40,7 @@ enum Command {
         #[arg(long)]
         robot: Option<std::path::PathBuf>,
         /// Planner: gtvp, rrt, rrt-connect or rrt-star.
-        #[arg(long, default_value = "gtvp", value_parser = parse_planner)]
+        #[arg(long, default_value = "gtvp")]
         planner: PlannerKind,
         /// Seed of a sampling planner's random numbers.
         #[arg(long, default_value_t = 1)]
@@ -63,14 +63,14 @@ enum Command {
         #[arg(long)]
         robot: Option<PathBuf>,
         /// Planner the controller replans with: gtvp, rrt, rrt-connect or rrt-star.
-        #[arg(long, default_value = "gtvp", value_parser = parse_planner)]
+        #[arg(long, default_value = "gtvp")]
         planner: PlannerKind,
         /// Seed of a sampling planner's random numbers (same seed, same run).
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// When a new plan is taken: `checked` (the body stays clear and does not
         /// jump) or `always` (every feasible plan, the paper's protocol; unsafe).
-        #[arg(long, default_value = "checked", value_parser = parse_adoption)]
+        #[arg(long, default_value = "checked")]
         adopt: Adoption,
         /// Write the summary as JSON.
         #[arg(long)]
@@ -243,14 +243,6 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
-}
-
-fn parse_planner(s: &str) -> Result<PlannerKind, String> {
-    s.parse()
-}
-
-fn parse_adoption(s: &str) -> Result<Adoption, String> {
-    s.parse()
 }
 
 fn parse_window(s: &str) -> Result<(f64, f64), String> {

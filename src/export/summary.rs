@@ -3,7 +3,6 @@
 use serde_json::{Value, json};
 
 use crate::scene::Scene;
-use crate::sim::controller::Adoption;
 use crate::sim::run::{Minimum, RunSummary};
 
 fn minimum(m: &Minimum, k: f64) -> Value {
@@ -73,10 +72,7 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
             s.scene,
             s.robot,
             s.planner,
-            match s.adoption {
-                Adoption::Checked => "checked",
-                Adoption::Always => "always",
-            }
+            s.adoption.name()
         ),
     );
     line(

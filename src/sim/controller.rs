@@ -63,15 +63,24 @@ pub enum Adoption {
     Always,
 }
 
+impl Adoption {
+    /// The name on the command line and in summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            Adoption::Checked => "checked",
+            Adoption::Always => "always",
+        }
+    }
+}
+
 impl std::str::FromStr for Adoption {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "checked" => Ok(Adoption::Checked),
-            "always" => Ok(Adoption::Always),
-            other => Err(format!("unknown adoption `{other}`: use checked or always")),
-        }
+        [Adoption::Checked, Adoption::Always]
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| format!("unknown adoption `{s}`: use checked or always"))
     }
 }
 
