@@ -29,3 +29,5 @@ pub mod record;
 pub mod robot;
 pub mod scene;
 pub mod sim;
+pub mod stats;
+pub mod stress;

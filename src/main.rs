@@ -122,6 +122,38 @@ enum Command {
         #[arg(long, default_value_t = BaselineParams::default().star_samples)]
         star_samples: usize,
     },
+    /// Random scene families: plan each at random instants (against RRT*) and
+    /// run it headless, in parallel; failing scenes are written to OUT.
+    Stress {
+        /// Scenes to generate.
+        #[arg(long, default_value_t = 100)]
+        count: usize,
+        /// Seed of the generator (scene i depends on the seed and i only).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// One family (all in turn by default): circles, polygons, stars,
+        /// l_shapes, random_polygons, rotating, crossing, tilted, blocked, mixed.
+        #[arg(long)]
+        family: Option<gtvp::stress::Family>,
+        /// Span of each scene (s).
+        #[arg(long, default_value_t = 60.0)]
+        duration: f64,
+        /// Worker threads (default: one per core).
+        #[arg(long, default_value_t = 0)]
+        jobs: usize,
+        /// Planning instants per scene checked against RRT*.
+        #[arg(long, default_value_t = 5)]
+        instants: usize,
+        /// Where failing scenes and results.json go.
+        #[arg(long, default_value = "stress")]
+        out: PathBuf,
+        /// Robot URDF (default: robots/snake.urdf).
+        #[arg(long)]
+        robot: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// List the scenes.
     Scenes,
 }
@@ -232,6 +264,29 @@ fn run(cli: Cli) -> Result<ExitCode> {
             );
             Ok(ExitCode::SUCCESS)
         }
+        Command::Stress {
+            count,
+            seed,
+            family,
+            duration,
+            jobs,
+            instants,
+            out,
+            robot,
+            quiet,
+        } => {
+            let options = gtvp::stress::StressOptions {
+                count,
+                seed,
+                family,
+                duration,
+                jobs,
+                instants,
+                out,
+                robot: robot.unwrap_or_else(gtvp::stress::default_robot),
+            };
+            stress(&options, quiet)
+        }
         Command::Scenes => {
             for (name, path) in scene::list() {
                 let line = match Scene::load(&path.display().to_string()) {
@@ -338,6 +393,71 @@ fn plan(
     } else {
         ExitCode::from(2)
     })
+}
+
+fn stress(options: &gtvp::stress::StressOptions, quiet: bool) -> Result<ExitCode> {
+    if !(options.duration.is_finite() && options.duration > 0.0 && options.duration <= 3600.0) {
+        bail!(
+            "--duration {}: must be a positive number of seconds, at most 3600",
+            options.duration
+        );
+    }
+    if options.count == 0 || options.instants == 0 {
+        bail!("--count and --instants must be at least 1");
+    }
+    let bar = indicatif::ProgressBar::new(options.count as u64);
+    if quiet {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenes  {msg}  eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let failed = std::sync::atomic::AtomicUsize::new(0);
+    let started = std::time::Instant::now();
+    let outcomes = gtvp::stress::stress(options, &|o| {
+        if o.failed() {
+            let n = failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            bar.set_message(format!("{n} failed"));
+        }
+        bar.inc(1);
+    })?;
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    std::fs::create_dir_all(&options.out)
+        .with_context(|| format!("cannot create {}", options.out.display()))?;
+    let results = options.out.join("results.json");
+    let json = serde_json::json!({
+        "seed": options.seed,
+        "count": options.count,
+        "duration": options.duration,
+        "instants": options.instants,
+        "wall_seconds": wall,
+        "totals": gtvp::stress::Totals::of(outcomes.iter()),
+        "scenes": outcomes,
+    });
+    std::fs::write(&results, serde_json::to_string_pretty(&json)?)
+        .with_context(|| format!("cannot write {}", results.display()))?;
+    println!("{}", gtvp::stress::table(&outcomes));
+    let failing: Vec<&gtvp::stress::SceneOutcome> =
+        outcomes.iter().filter(|o| o.failed()).collect();
+    println!(
+        "{} scenes in {wall:.1} s; results in {}",
+        outcomes.len(),
+        results.display()
+    );
+    if failing.is_empty() {
+        return Ok(ExitCode::SUCCESS);
+    }
+    for o in &failing {
+        eprintln!(
+            "failed: {} ({}): {}",
+            o.name,
+            options.out.join(format!("{}.toml", o.name)).display(),
+            o.failures.join("; ")
+        );
+    }
+    Ok(ExitCode::from(3))
 }
 
 /// A progress bar over simulated time, for runs longer than a second of wall time.

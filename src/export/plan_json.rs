@@ -65,6 +65,7 @@ pub fn plan_to_json(plan: &Plan, t: f64, k: f64, units: &str, plan_time_us: f64)
         "t": t,
         "units": units,
         "status": status,
+        "method": plan.method.name(),
         "margin": plan.margin * k,
         "certified_clearance": finite(m.certified_clearance * k),
         "min_radius": finite(m.min_radius * k),
@@ -76,6 +77,7 @@ pub fn plan_to_json(plan: &Plan, t: f64, k: f64, units: &str, plan_time_us: f64)
         "control_polygon": plan.control_polygon.iter().map(|p| point(*p, k)).collect::<Vec<_>>(),
         "obstacles": obstacles,
         "repairs": repairs,
+        "groups": plan.groups,
         "infeasible": plan.infeasible.as_ref().map(|i| json!({"blocking": i.blocking, "reason": i.reason})),
     })
 }

@@ -194,6 +194,18 @@ impl WorldShape {
         }
     }
 
+    /// Every coordinate is a finite number.
+    pub fn is_finite(&self) -> bool {
+        match self {
+            WorldShape::Circle { center, radius } => {
+                center.x.is_finite() && center.y.is_finite() && radius.is_finite()
+            }
+            WorldShape::Polygon { vertices, .. } => {
+                vertices.iter().all(|v| v.x.is_finite() && v.y.is_finite())
+            }
+        }
+    }
+
     /// Centre and radius of a disc containing the shape (for cheap rejection).
     pub fn bounding_circle(&self) -> (Vec2, f64) {
         match self {

@@ -24,6 +24,8 @@
 //!   averaged away).
 
 use super::features::ObstacleFeatures;
+use super::problem::Side;
+use crate::geometry::hull::chain;
 use crate::geometry::{LineFrame, Vec2};
 
 /// The homothety with its component along the line scaled by `along` instead of `k`.
@@ -38,7 +40,8 @@ pub fn capped_homothety(p: Vec2, center: Vec2, k: f64, along: f64, line: &LineFr
 /// One blocking obstacle's contribution to the control polygon.
 #[derive(Debug, Clone)]
 pub struct Group {
-    pub obstacle: usize,
+    /// Index of the obstacle, or group of obstacles, this contributes for.
+    pub unit: usize,
     pub features: ObstacleFeatures,
     /// The k asked for (state and repairs).
     pub requested_scale: f64,
@@ -95,6 +98,46 @@ pub fn amplify_groups(line: &LineFrame, groups: &mut [Group], gap: f64) {
     }
 }
 
+/// Consecutive groups (sorted along the line) passed on the same side are
+/// bridged: their amplified points are replaced by the hull of them all as
+/// seen from that side, so the path stays out there instead of returning to
+/// the line between them (each group's chain starts and ends on the line).
+/// `side_of(unit)` is the side of a group's unit.
+pub fn bridge_same_side(line: &LineFrame, groups: &mut [Group], side_of: impl Fn(usize) -> Side) {
+    let mut start = 0;
+    while start < groups.len() {
+        let side = side_of(groups[start].unit);
+        let end = (start..groups.len())
+            .find(|&j| side_of(groups[j].unit) != side)
+            .unwrap_or(groups.len());
+        if end - start > 1 {
+            let sign = side.sign();
+            let mut pts: Vec<Vec2> = groups[start..end]
+                .iter()
+                .flat_map(|g| g.amplified.iter())
+                .map(|p| {
+                    let q = line.to_line(*p);
+                    Vec2::new(q.x, q.y * sign)
+                })
+                .collect();
+            pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+            let hull: Vec<Vec2> = chain(pts.into_iter(), -1.0)
+                .into_iter()
+                .map(|q| line.to_world(Vec2::new(q.x, q.y * sign)))
+                .collect();
+            groups[start].amplified = hull;
+            for g in &mut groups[start + 1..end] {
+                g.amplified.clear();
+            }
+        }
+        start = end;
+    }
+}
+
+/// Subdivisions of one leg at most, whatever its length: work and memory per
+/// plan stay bounded on any coordinates (legs are then longer than `leg`).
+pub const MAX_LEG_POINTS: usize = 2048;
+
 /// The control polygon P_1^0 .. P_N^0: x_start, the start-ray point, every
 /// group's K, the end-ray point, x_end; densified to legs of at most `leg` and
 /// to at least `min_points` points.
@@ -131,12 +174,21 @@ pub fn control_polygon(
     let mut out = Vec::with_capacity(coarse.len() * 2);
     out.push(coarse[0]);
     for w in coarse.windows(2) {
-        let pieces = ((w[1] - w[0]).norm() / leg).ceil().max(1.0) as usize;
+        let pieces = ((w[1] - w[0]).norm() / leg)
+            .ceil()
+            .clamp(1.0, MAX_LEG_POINTS as f64) as usize;
         for i in 1..=pieces {
             out.push(w[0] + (w[1] - w[0]) * (i as f64 / pieces as f64));
         }
     }
-    while out.len() < min_points {
+    pad_to(&mut out, min_points);
+    out
+}
+
+/// Split the longest leg in two until the polygon has `min_points` points
+/// (a clamped B-spline of degree n needs n + 1).
+pub fn pad_to(out: &mut Vec<Vec2>, min_points: usize) {
+    while out.len() < min_points && out.len() >= 2 {
         let (i, _) = out
             .windows(2)
             .enumerate()
@@ -145,5 +197,4 @@ pub fn control_polygon(
         let mid = (out[i] + out[i + 1]) / 2.0;
         out.insert(i + 1, mid);
     }
-    out
 }

@@ -77,6 +77,106 @@ pub fn fuzzy_center(shape: &WorldShape) -> Vec2 {
     }
 }
 
+/// Algorithm 3 for a group of obstacles passed as one: obstacles whose
+/// margin regions overlap or leave a gap too narrow for the margin, so the
+/// path cannot pass between them. Their feature points are the members'
+/// (vertices; the circumscribed points of circles), and the passing points
+/// are the hull, seen from the passing side, of all their margin regions'
+/// offset points, framed by the group's x_left and x_right. Members that lie
+/// wholly on the other side of the line drop out of the hull, as they should:
+/// the path does not go round them.
+pub fn extract_group(
+    line: &LineFrame,
+    shapes: &[&WorldShape],
+    margin: f64,
+    (x_left, x_right): (f64, f64),
+    side: Side,
+    scratch: &mut Vec<Vec2>,
+) -> ObstacleFeatures {
+    scratch.clear();
+    let mut feature_points = Vec::new();
+    for shape in shapes {
+        offset_points(shape, margin, scratch);
+        match shape {
+            WorldShape::Polygon { vertices, .. } => feature_points.extend_from_slice(vertices),
+            WorldShape::Circle { center, radius } => {
+                feature_points.extend((0..8).map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / 8.0;
+                    center + Vec2::new(a.cos(), a.sin()) * *radius
+                }));
+            }
+        }
+    }
+    let passing = passing_chain(line, scratch, (x_left, x_right), side, false);
+    let fuzzy_center = shapes.iter().map(|s| fuzzy_center(s)).sum::<Vec2>() / shapes.len() as f64;
+    ObstacleFeatures {
+        x_left,
+        x_right,
+        center_point: line.point_at((x_left + x_right) / 2.0),
+        feature_points,
+        fuzzy_center,
+        side,
+        passing_points: passing,
+    }
+}
+
+/// The passing points of a margin region given by its offset points: the
+/// points on the passing side, with x_left and x_right, reduced to their
+/// hull as seen from that side (or to the bounding corners of Eq. 10 for
+/// irregular obstacles), in world coordinates, ordered along the line.
+fn passing_chain(
+    line: &LineFrame,
+    offset: &[Vec2],
+    (x_left, x_right): (f64, f64),
+    side: Side,
+    irregular: bool,
+) -> Vec<Vec2> {
+    let sign = side.sign();
+    // Line coordinates with w measured towards the passing side.
+    let mut pts: Vec<Vec2> = Vec::with_capacity(offset.len() + 2);
+    pts.push(Vec2::new(x_left, 0.0));
+    pts.push(Vec2::new(x_right, 0.0));
+    pts.extend(offset.iter().map(|p| {
+        let q = line.to_line(*p);
+        Vec2::new(q.x, q.y * sign)
+    }));
+    pts.retain(|q| q.y >= 0.0);
+    let passing: Vec<Vec2> = if irregular {
+        // Eq. 10: the bounding corners (min u, 0), (min u, max w), (max u, max w), (max u, 0).
+        let (lo, hi) = pts
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                (a.min(q.x), b.max(q.x))
+            });
+        let top = pts.iter().fold(0.0f64, |a, q| a.max(q.y));
+        vec![
+            Vec2::new(lo, 0.0),
+            Vec2::new(lo, top),
+            Vec2::new(hi, top),
+            Vec2::new(hi, 0.0),
+        ]
+    } else {
+        // At equal u the line point goes first on the left and last on the
+        // right, so the chain starts at x_left and ends at x_right when the
+        // margin region's sides stand straight above them.
+        let middle = (x_left + x_right) / 2.0;
+        pts.sort_by(|a, b| {
+            let by_w = if a.x < middle {
+                a.y.total_cmp(&b.y)
+            } else {
+                b.y.total_cmp(&a.y)
+            };
+            a.x.total_cmp(&b.x).then(by_w)
+        });
+        // Upper hull from left to right: right turns only.
+        chain(pts.into_iter(), -1.0)
+    };
+    passing
+        .into_iter()
+        .map(|q| line.to_world(Vec2::new(q.x, q.y * sign)))
+        .collect()
+}
+
 /// Algorithm 3 for one obstacle whose margin region meets the line on `[x_left, x_right]`.
 pub fn extract(
     line: &LineFrame,
@@ -109,50 +209,9 @@ pub fn extract(
         WorldShape::Polygon { vertices, class } => {
             scratch.clear();
             offset_points(shape, margin, scratch);
-            // Line coordinates with w measured towards the passing side.
-            let mut pts: Vec<Vec2> = Vec::with_capacity(scratch.len() + 2);
-            pts.push(Vec2::new(x_left, 0.0));
-            pts.push(Vec2::new(x_right, 0.0));
-            pts.extend(scratch.iter().map(|p| {
-                let q = line.to_line(*p);
-                Vec2::new(q.x, q.y * sign)
-            }));
-            pts.retain(|q| q.y >= 0.0);
-            let passing: Vec<Vec2> = if *class == ShapeClass::Irregular {
-                // Eq. 10: the bounding corners (min u, 0), (min u, max w), (max u, max w), (max u, 0).
-                let (lo, hi) = pts
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
-                        (a.min(q.x), b.max(q.x))
-                    });
-                let top = pts.iter().fold(0.0f64, |a, q| a.max(q.y));
-                vec![
-                    Vec2::new(lo, 0.0),
-                    Vec2::new(lo, top),
-                    Vec2::new(hi, top),
-                    Vec2::new(hi, 0.0),
-                ]
-            } else {
-                // At equal u the line point goes first on the left and last on the
-                // right, so the chain starts at x_left and ends at x_right when the
-                // margin region's sides stand straight above them.
-                let middle = (x_left + x_right) / 2.0;
-                pts.sort_by(|a, b| {
-                    let by_w = if a.x < middle {
-                        a.y.total_cmp(&b.y)
-                    } else {
-                        b.y.total_cmp(&a.y)
-                    };
-                    a.x.total_cmp(&b.x).then(by_w)
-                });
-                // Upper hull from left to right: right turns only.
-                chain(pts.into_iter(), -1.0)
-            };
-            let world = passing
-                .into_iter()
-                .map(|q| line.to_world(Vec2::new(q.x, q.y * sign)))
-                .collect();
-            (vertices.clone(), world)
+            let irregular = *class == ShapeClass::Irregular;
+            let passing = passing_chain(line, scratch, (x_left, x_right), side, irregular);
+            (vertices.clone(), passing)
         }
     };
     ObstacleFeatures {

@@ -1,20 +1,53 @@
-//! Algorithm 1 (the main function), with certification, bounded repair and
-//! state carried between ticks.
+//! Algorithm 1 (the main function) as its stages, with certification,
+//! bounded repair, the search over sides, the guided fallback and the state
+//! carried between ticks.
+//!
+//! [`GtvpPlanner::plan_with_extra_margin`] reads as the list of stages:
+//! 1. the problem's own faults (`validity::problem_fault`): refuse at once;
+//! 2. Step 3 (Mid) for every obstacle;
+//! 3. Steps 4-7 on every blocking obstacle alone, with the remembered sides
+//!    (Judge_Side with memory), repaired by raising k, flipping a side and
+//!    pushing control points: the paper's construction, and the fast path;
+//! 4. if that does not certify: the **side search**. Obstacles that cannot
+//!    be passed between (margin regions that overlap or leave a gap narrower
+//!    than twice the margin) become one group with one side; then every side
+//!    assignment of the groups is tried (at most 2^[`MAX_SEARCH_UNITS`];
+//!    with more groups, those nearest the offending obstacles), skipping a
+//!    side whose passing points leave the bounds. Among the certified
+//!    candidates the one closest to the previous plan wins (temporal
+//!    consistency, in steps of 10 mm), then the shortest;
+//! 5. if none certifies: the **guided fallback**. A sampling search (RRT,
+//!    every edge exact) finds a corridor with a little more than the margin,
+//!    shortcut; its waypoints become the control polygon of the same clamped
+//!    B-spline, with the same start and end rays and the same certification,
+//!    dense near the corners so the curve stays within the slack of the
+//!    corridor. `Infeasible` only when that search fails within its budget.
+//!
+//! Every returned path is certified against the margin over the whole curve
+//! and stays inside the bounds (its control points do), the rule every
+//! planner is judged by.
 
 use std::collections::HashMap;
 
-use super::amplify::{Group, amplify_groups, control_polygon};
+use rand::SeedableRng;
+use rand::rngs::StdRng;
+
+use super::amplify::{
+    Group, MAX_LEG_POINTS, amplify_groups, bridge_same_side, control_polygon, pad_to,
+};
+use super::baseline::{BaselineParams, corridor};
 use super::bezier::{BernsteinBasis, Bezier, radius_of_curvature};
 use super::bspline::ClampedBSpline;
 use super::center::mid;
 use super::certify::{ObstacleBound, certify_all};
-use super::features::{extract, fuzzy_center, judge_side};
+use super::features::{ObstacleFeatures, extract, extract_group, fuzzy_center, judge_side};
 use super::outcome::{
-    Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanStatus, Repair,
+    Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanMethod, PlanStatus, Repair,
 };
 use super::problem::{PlannerParams, PlanningProblem, Side};
+use super::validity::{Checker, problem_fault};
 use crate::geometry::distance::point_segment_distance_squared;
-use crate::geometry::{LineFrame, Vec2, WorldShape, point_shape_distance};
+use crate::geometry::{LineFrame, Vec2, WorldShape};
 
 /// Samples per piece for length and curvature.
 const METRIC_SAMPLES: usize = 9;
@@ -22,6 +55,23 @@ const METRIC_SAMPLES: usize = 9;
 const CHANGE_STRIDE: usize = 2;
 /// Per tick, a remembered k relaxes towards the nominal k by this factor.
 const SCALE_RELAX: f64 = 1.02;
+/// Groups whose sides the search varies at most (the others keep theirs).
+pub const MAX_SEARCH_UNITS: usize = 5;
+/// Candidates of the side search whose change from the previous plan differs
+/// by less than this (m) count as equally consistent; the shorter wins.
+const CHANGE_QUANTUM: f64 = 0.01;
+/// Repairs (raising k, pushing points) per side assignment in the search.
+const SEARCH_REPAIRS: usize = 4;
+/// The guided corridor searches: extra clearance (m) over the margin, which
+/// the smoothed curve may stray from the corridor by, and the search's sample
+/// budget. Roomy first (a comfortable path), then tight (a narrow passage).
+const GUIDED_SEARCHES: [(f64, usize); 2] = [(0.02, 1500), (0.002, 3000)];
+/// Refinements of the corner spacing per corridor.
+const GUIDED_REFINEMENTS: usize = 3;
+/// Lengths tried for the start and end rays of the guided curve (m).
+const GUIDED_RAYS: [f64; 6] = [0.15, 0.08, 0.04, 0.02, 0.008, 0.002];
+/// Seed of the guided search's generator (reset with the planner).
+const GUIDED_SEED: u64 = 0x6755_4944;
 
 #[derive(Debug, Clone, Copy)]
 struct Memory {
@@ -29,9 +79,50 @@ struct Memory {
     scale: f64,
 }
 
+/// What gets one side: a blocking obstacle alone, or a group of obstacles
+/// that cannot be passed between. `interval` is x_left..x_right of the
+/// group's margin region on the line (the union of its members').
+#[derive(Debug, Clone, PartialEq)]
+struct Unit {
+    members: Vec<usize>,
+    interval: (f64, f64),
+}
+
+/// One certified construction, before it is adopted.
+#[derive(Debug, Clone)]
+struct Candidate {
+    status: PlanStatus,
+    pieces: Vec<Bezier>,
+    control: Vec<Vec2>,
+    reports: Vec<ObstacleReport>,
+    repairs: Vec<Repair>,
+    clearance: f64,
+    /// (obstacle, side, scale) to remember.
+    remember: Vec<(usize, Side, f64)>,
+    /// Names of the obstacles passed as one group (groups of two or more).
+    groups: Vec<Vec<String>>,
+}
+
+/// Why a construction did not certify.
+#[derive(Debug, Clone)]
+struct Shortfall {
+    /// Obstacles below the margin.
+    violators: Vec<usize>,
+    clearance: f64,
+}
+
+/// What every stage of one plan reads.
+struct Stage<'a> {
+    problem: &'a PlanningProblem,
+    line: LineFrame,
+    params: &'a PlannerParams,
+    /// Step 3 for every obstacle: x_left..x_right, or `None` when it does not block.
+    intervals: Vec<Option<(f64, f64)>>,
+}
+
 /// The GTVP planner. Keeps, between calls to [`GtvpPlanner::plan`], each
 /// obstacle's side and scale coefficient (so consecutive plans do not jump)
-/// and the previous curve (to report the change).
+/// and the previous curve (to report the change and rank candidates).
 #[derive(Debug, Clone)]
 pub struct GtvpPlanner {
     params: PlannerParams,
@@ -39,6 +130,9 @@ pub struct GtvpPlanner {
     previous: Option<Vec<Vec2>>,
     basis: BernsteinBasis,
     scratch: Vec<Vec2>,
+    /// The guided fallback's corridor search and its seeded generator.
+    corridor: BaselineParams,
+    rng: StdRng,
 }
 
 impl GtvpPlanner {
@@ -51,6 +145,8 @@ impl GtvpPlanner {
             previous: None,
             basis,
             scratch: Vec::new(),
+            corridor: BaselineParams::default(),
+            rng: StdRng::seed_from_u64(GUIDED_SEED),
         })
     }
 
@@ -62,6 +158,7 @@ impl GtvpPlanner {
     pub fn reset(&mut self) {
         self.memory.clear();
         self.previous = None;
+        self.rng = StdRng::seed_from_u64(GUIDED_SEED);
     }
 
     /// Plan at one instant: a certified path, or an explicit refusal.
@@ -72,78 +169,142 @@ impl GtvpPlanner {
     /// Plan with the margin raised by `extra` (m) for this call: for a caller
     /// that finds the body it places on a path too close to an obstacle.
     pub fn plan_with_extra_margin(&mut self, problem: &PlanningProblem, extra: f64) -> Plan {
-        let mut p = self.params.clone();
-        p.margin += extra.max(0.0);
+        let mut params = self.params.clone();
+        params.margin += extra.max(0.0);
+        if let Some(why) = problem_fault(problem, params.margin) {
+            return self.refuse(problem, &params, why, f64::NAN);
+        }
         let Some(line) = LineFrame::new(problem.start, problem.end) else {
-            return self.refuse(problem, vec![], "x_start and x_end coincide".into(), 0.0);
+            let why = Infeasibility {
+                blocking: vec![],
+                reason: "x_start and x_end coincide".into(),
+            };
+            return self.refuse(problem, &params, why, f64::NAN);
         };
-        for (point, what) in [(problem.start, "x_start"), (problem.end, "x_end")] {
-            let near: Vec<String> = problem
-                .obstacles
-                .iter()
-                .filter(|o| point_shape_distance(point, &o.shape) < p.margin)
-                .map(|o| o.name.clone())
-                .collect();
-            if !near.is_empty() {
-                let reason = format!("{what} is within the margin of {}", near.join(", "));
-                return self.refuse(problem, near, reason, 0.0);
+        let stage = Stage {
+            intervals: mid_all(&line, problem, &params),
+            problem,
+            line,
+            params: &params,
+        };
+        let alone = units_alone(&stage.intervals);
+        let shortfall = match self.construct_remembered(&stage, &alone) {
+            Ok(c) => return self.adopt(c, PlanMethod::Gtvp, &params),
+            Err(s) => s,
+        };
+        if let Some(c) = self.search_sides(&stage, &shortfall) {
+            return self.adopt(c, PlanMethod::Gtvp, &params);
+        }
+        match self.guided(&stage) {
+            Ok(c) => self.adopt(c, PlanMethod::Guided, &params),
+            Err(search) => {
+                let blocking: Vec<String> = shortfall
+                    .violators
+                    .iter()
+                    .map(|&i| problem.obstacles[i].name.clone())
+                    .collect();
+                let reason = format!(
+                    "no side assignment certifies (best clearance {:.1} mm, margin {:.1} mm, below it: {}) and {search}",
+                    shortfall.clearance * 1e3,
+                    params.margin * 1e3,
+                    if blocking.is_empty() {
+                        "none".to_string()
+                    } else {
+                        blocking.join(", ")
+                    }
+                );
+                let why = Infeasibility { blocking, reason };
+                self.refuse(problem, &params, why, shortfall.clearance)
             }
         }
+    }
 
-        // Step 3 (Mid) for every obstacle, and the sides and scales to start from.
-        let n = problem.obstacles.len();
-        let intervals: Vec<Option<(f64, f64)>> = problem
-            .obstacles
+    /// Steps 4-7 on every blocking obstacle alone, from the remembered sides
+    /// and scales, with every repair (flips included).
+    fn construct_remembered(
+        &mut self,
+        stage: &Stage<'_>,
+        units: &[Unit],
+    ) -> Result<Candidate, Shortfall> {
+        let sides = self.remembered_sides(stage, units);
+        let scales = self.remembered_scales(stage, units);
+        self.construct(stage, units, sides, scales, true, stage.params.max_repairs)
+    }
+
+    /// Judge_Side (Algorithm 3, line 4) per unit, keeping a remembered side
+    /// within the hysteresis band; a group takes its first remembered member's.
+    fn remembered_sides(&self, stage: &Stage<'_>, units: &[Unit]) -> Vec<Side> {
+        let obstacles = &stage.problem.obstacles;
+        units
             .iter()
-            .map(|o| mid(&line, &o.shape, p.margin, p.mid))
-            .collect();
-        let mut sides: Vec<Side> = Vec::with_capacity(n);
-        let mut scales: Vec<f64> = Vec::with_capacity(n);
-        for o in &problem.obstacles {
-            let memory = self.memory.get(&o.name).copied();
-            sides.push(judge_side(
-                &line,
-                fuzzy_center(&o.shape),
-                memory.map(|m| m.side),
-                p.side_policy,
-            ));
-            scales.push(memory.map_or(p.scale, |m| (m.scale / SCALE_RELAX).max(p.scale)));
-        }
-        let mut flipped = vec![false; n];
+            .map(|u| {
+                let shapes: Vec<&WorldShape> =
+                    u.members.iter().map(|&i| &obstacles[i].shape).collect();
+                let c = shapes.iter().map(|s| fuzzy_center(s)).sum::<Vec2>() / shapes.len() as f64;
+                let memory = u
+                    .members
+                    .iter()
+                    .find_map(|&i| self.memory.get(&obstacles[i].name))
+                    .map(|m| m.side);
+                judge_side(&stage.line, c, memory, stage.params.side_policy)
+            })
+            .collect()
+    }
+
+    /// Each unit's k: the largest remembered among its members, relaxed.
+    fn remembered_scales(&self, stage: &Stage<'_>, units: &[Unit]) -> Vec<f64> {
+        let p = stage.params;
+        units
+            .iter()
+            .map(|u| {
+                u.members
+                    .iter()
+                    .filter_map(|&i| self.memory.get(&stage.problem.obstacles[i].name))
+                    .map(|m| (m.scale / SCALE_RELAX).max(p.scale))
+                    .fold(p.scale, f64::max)
+            })
+            .collect()
+    }
+
+    /// Steps 4-7 for one side assignment, with up to `max_repairs` repairs:
+    /// raise k of an offending unit, then (with `flip`) pass it on the other
+    /// side, and push control points away from an offending obstacle that
+    /// belongs to no unit.
+    fn construct(
+        &mut self,
+        stage: &Stage<'_>,
+        units: &[Unit],
+        mut sides: Vec<Side>,
+        mut scales: Vec<f64>,
+        flip: bool,
+        max_repairs: usize,
+    ) -> Result<Candidate, Shortfall> {
+        let (problem, p) = (stage.problem, stage.params);
+        let n = problem.obstacles.len();
+        let unit_of = unit_index(units, n);
+        let mut flipped = vec![false; units.len()];
         let mut repairs = Vec::new();
         let mut pushes: Vec<(usize, Vec2)> = Vec::new();
         let mut pushed_len = 0;
-
-        for iteration in 0..=p.max_repairs {
-            // Steps 4 and 5: features and amplification of the blocking obstacles.
-            let mut groups: Vec<Group> = Vec::new();
-            for (i, o) in problem.obstacles.iter().enumerate() {
-                if let Some(iv) = intervals[i] {
-                    let features = extract(
-                        &line,
-                        &o.shape,
-                        p.margin,
-                        iv,
-                        sides[i],
-                        p.circle_rays,
-                        &mut self.scratch,
-                    );
-                    groups.push(Group {
-                        obstacle: i,
-                        features,
-                        requested_scale: scales[i],
-                        scale: 0.0,
-                        along_scale: 0.0,
-                        amplified: vec![],
-                    });
-                }
+        for iteration in 0..=max_repairs {
+            // Step 4 (Extract) and Step 5 (Amplify).
+            let mut groups = self.extract_units(stage, units, &sides, &scales);
+            if iteration == 0 && !passing_inside(&groups, problem) {
+                return Err(Shortfall {
+                    violators: vec![],
+                    clearance: f64::NEG_INFINITY,
+                });
             }
             groups.sort_by(|a, b| {
-                let ua = line.to_line(a.features.center_point).x;
-                let ub = line.to_line(b.features.center_point).x;
+                let ua = stage.line.to_line(a.features.center_point).x;
+                let ub = stage.line.to_line(b.features.center_point).x;
                 ua.total_cmp(&ub)
             });
-            amplify_groups(&line, &mut groups, 0.25 * p.leg);
+            amplify_groups(&stage.line, &mut groups, 0.25 * p.leg);
+            if !flip {
+                // The search stage: neighbours on one side are passed in one sweep.
+                bridge_same_side(&stage.line, &mut groups, |u| sides[u]);
+            }
             let mut polygon = control_polygon(
                 problem.start,
                 problem.start_direction,
@@ -160,90 +321,268 @@ impl GtvpPlanner {
             } else {
                 pushes.clear();
             }
-
-            // Step 6: the curve, as Bezier pieces of degree n.
+            // Step 6 (Bezier_Function): the curve, as Bezier pieces of degree n.
             let spline = ClampedBSpline::new(p.order, polygon);
             let pieces = spline.to_bezier_pieces();
-            let bounds: Vec<ObstacleBound> = certify_all(
-                &pieces,
-                problem.obstacles.iter().map(|o| &o.shape),
-                p.tolerance,
-                p.margin,
-            );
+            // Step 7: certify every obstacle.
+            let bounds = certify(&pieces, problem, p);
             let violators: Vec<usize> = (0..n).filter(|&i| bounds[i].lower < p.margin).collect();
             let clearance = bounds.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
-
-            if violators.is_empty() {
-                for g in &groups {
-                    let name = &problem.obstacles[g.obstacle].name;
-                    self.memory.insert(
-                        name.clone(),
-                        Memory {
-                            side: sides[g.obstacle],
-                            scale: scales[g.obstacle],
-                        },
-                    );
-                }
+            let inside = spline.control.iter().all(|q| problem.bounds.contains(*q));
+            if violators.is_empty() && inside {
                 let status = if iteration == 0 {
                     PlanStatus::Certified
                 } else {
                     PlanStatus::Repaired
                 };
-                let reports = reports(problem, &line, &intervals, &groups, &bounds, &sides);
-                let mut plan =
-                    self.finish(status, pieces, spline.control, reports, repairs, clearance);
-                plan.margin = p.margin;
-                return plan;
+                return Ok(Candidate {
+                    status,
+                    reports: reports(stage, units, &groups, &bounds, &sides),
+                    remember: remember(units, &sides, &scales),
+                    groups: group_names(units, problem),
+                    pieces,
+                    control: spline.control,
+                    repairs,
+                    clearance,
+                });
             }
-            if iteration == p.max_repairs {
-                let blocking: Vec<String> = violators
-                    .iter()
-                    .map(|&i| problem.obstacles[i].name.clone())
-                    .collect();
-                let reason = format!(
-                    "clearance {:.1} mm is below the margin {:.1} mm after {} repairs",
-                    clearance * 1e3,
-                    p.margin * 1e3,
-                    p.max_repairs
-                );
-                return self.refuse(problem, blocking, reason, clearance);
+            if iteration == max_repairs || !inside {
+                return Err(Shortfall {
+                    violators,
+                    clearance,
+                });
             }
-
-            // Repair: raise k, then flip the side, then push control points.
+            let mut repaired = vec![false; units.len()];
             for &i in &violators {
                 let name = problem.obstacles[i].name.clone();
-                if intervals[i].is_some() && scales[i] < p.max_scale {
-                    scales[i] = (scales[i] * p.scale_step).min(p.max_scale);
-                    repairs.push(Repair::RaiseScale {
-                        obstacle: name,
-                        scale: scales[i],
-                    });
-                } else if intervals[i].is_some() && !flipped[i] {
-                    flipped[i] = true;
-                    sides[i] = sides[i].opposite();
-                    scales[i] = p.scale;
-                    repairs.push(Repair::FlipSide {
-                        obstacle: name,
-                        side: sides[i],
-                    });
-                } else {
-                    let moved = push_away(
-                        &spline,
-                        &bounds[i],
-                        &problem.obstacles[i].shape,
-                        p.margin,
-                        &mut pushes,
-                    );
-                    pushed_len = spline.control.len();
-                    repairs.push(Repair::PushControlPoints {
-                        obstacle: name,
-                        points: moved,
-                        distance: p.margin - bounds[i].lower,
-                    });
+                match unit_of[i] {
+                    Some(u) if repaired[u] => {}
+                    Some(u) if scales[u] < p.max_scale => {
+                        repaired[u] = true;
+                        scales[u] = (scales[u] * p.scale_step).min(p.max_scale);
+                        repairs.push(Repair::RaiseScale {
+                            obstacle: name,
+                            scale: scales[u],
+                        });
+                    }
+                    Some(u) if flip && !flipped[u] => {
+                        repaired[u] = true;
+                        flipped[u] = true;
+                        sides[u] = sides[u].opposite();
+                        scales[u] = p.scale;
+                        repairs.push(Repair::FlipSide {
+                            obstacle: name,
+                            side: sides[u],
+                        });
+                    }
+                    _ => {
+                        let moved = push_away(
+                            &spline,
+                            &bounds[i],
+                            &problem.obstacles[i].shape,
+                            p.margin,
+                            &mut pushes,
+                        );
+                        pushed_len = spline.control.len();
+                        repairs.push(Repair::PushControlPoints {
+                            obstacle: name,
+                            points: moved,
+                            distance: p.margin - bounds[i].lower,
+                        });
+                    }
                 }
             }
         }
-        unreachable!("the repair loop returns on its last iteration")
+        Err(Shortfall {
+            violators: vec![],
+            clearance: f64::NEG_INFINITY,
+        })
+    }
+
+    /// Step 4 (Extract, Algorithm 3) for every unit on its side.
+    fn extract_units(
+        &mut self,
+        stage: &Stage<'_>,
+        units: &[Unit],
+        sides: &[Side],
+        scales: &[f64],
+    ) -> Vec<Group> {
+        let (obstacles, p) = (&stage.problem.obstacles, stage.params);
+        units
+            .iter()
+            .enumerate()
+            .map(|(u, unit)| {
+                let features: ObstacleFeatures = match unit.members.as_slice() {
+                    [i] => extract(
+                        &stage.line,
+                        &obstacles[*i].shape,
+                        p.margin,
+                        unit.interval,
+                        sides[u],
+                        p.circle_rays,
+                        &mut self.scratch,
+                    ),
+                    members => {
+                        let shapes: Vec<&WorldShape> =
+                            members.iter().map(|&i| &obstacles[i].shape).collect();
+                        extract_group(
+                            &stage.line,
+                            &shapes,
+                            p.margin,
+                            unit.interval,
+                            sides[u],
+                            &mut self.scratch,
+                        )
+                    }
+                };
+                Group {
+                    unit: u,
+                    features,
+                    requested_scale: scales[u],
+                    scale: 0.0,
+                    along_scale: 0.0,
+                    amplified: vec![],
+                }
+            })
+            .collect()
+    }
+
+    /// The side search: groups of obstacles that cannot be passed between,
+    /// then their side assignments by how many sides change.
+    fn search_sides(&mut self, stage: &Stage<'_>, shortfall: &Shortfall) -> Option<Candidate> {
+        let units = units_grouped(stage);
+        if units.is_empty() {
+            return None;
+        }
+        let base_sides = self.remembered_sides(stage, &units);
+        let scales = self.remembered_scales(stage, &units);
+        let searched = searched_units(stage, &units, shortfall);
+        let m = searched.len();
+        let mut best: Option<((f64, f64), Candidate)> = None;
+        for mask in 0..1u32 << m {
+            let mut sides = base_sides.clone();
+            for (bit, &u) in searched.iter().enumerate() {
+                if mask & (1 << bit) != 0 {
+                    sides[u] = sides[u].opposite();
+                }
+            }
+            let Ok(c) = self.construct(stage, &units, sides, scales.clone(), false, SEARCH_REPAIRS)
+            else {
+                continue;
+            };
+            // Temporal consistency first (in steps of CHANGE_QUANTUM), then length.
+            let change = (self.change_from_previous(&c.pieces) / CHANGE_QUANTUM).ceil();
+            let key = (change, length(&c.pieces));
+            if best.as_ref().is_none_or(|(k, _)| key < *k) {
+                best = Some((key, c));
+            }
+        }
+        best.map(|(_, c)| c)
+    }
+
+    /// How far a candidate lies from the previous plan (0 without one).
+    fn change_from_previous(&mut self, pieces: &[Bezier]) -> f64 {
+        let Some(previous) = self.previous.as_ref() else {
+            return 0.0;
+        };
+        let samples = change_samples(&self.basis, pieces);
+        curve_distance(&samples, previous)
+    }
+
+    /// The guided fallback: a corridor from a sampling search, smoothed into
+    /// GTVP's curve and certified. Tries decreasing slack, and for each
+    /// corridor finer corner spacing.
+    fn guided(&mut self, stage: &Stage<'_>) -> Result<Candidate, String> {
+        let (problem, p) = (stage.problem, stage.params);
+        let mut last = String::from("the corridor search was not tried");
+        for (slack, samples) in GUIDED_SEARCHES {
+            self.corridor.max_samples = samples;
+            let wide = p.margin + slack;
+            let checker = Checker::new(problem, wide);
+            let Some((a, b)) = ray_points(problem, &checker) else {
+                last = format!(
+                    "no corridor leaves x_start along d_start and reaches x_end along d_end with {:.1} mm",
+                    wide * 1e3
+                );
+                continue;
+            };
+            let inner = PlanningProblem {
+                start: a,
+                end: b,
+                ..problem.clone()
+            };
+            let inner_checker = Checker::new(&inner, wide);
+            let waypoints = match corridor(&inner, &inner_checker, &self.corridor, &mut self.rng) {
+                Ok(w) => w,
+                Err(why) => {
+                    last = format!("the corridor search failed: {}", why.reason);
+                    continue;
+                }
+            };
+            let mut route = Vec::with_capacity(waypoints.len() + 2);
+            route.push(problem.start);
+            route.extend(waypoints);
+            route.push(problem.end);
+            for refinement in 0..GUIDED_REFINEMENTS {
+                let corner = slack / p.order as f64 / f64::from(1u32 << refinement);
+                let polygon = corridor_polygon(&route, corner, p.leg, p.order + 1);
+                let spline = ClampedBSpline::new(p.order, polygon);
+                let pieces = spline.to_bezier_pieces();
+                let bounds = certify(&pieces, problem, p);
+                let clearance = bounds.iter().map(|b| b.lower).fold(f64::INFINITY, f64::min);
+                let inside = spline.control.iter().all(|q| problem.bounds.contains(*q));
+                if clearance >= p.margin && inside {
+                    let reports = problem
+                        .obstacles
+                        .iter()
+                        .zip(&bounds)
+                        .map(|(o, b)| bare_report(&o.name, &o.shape, b.lower))
+                        .collect();
+                    return Ok(Candidate {
+                        status: PlanStatus::Certified,
+                        pieces,
+                        control: spline.control,
+                        reports,
+                        repairs: vec![],
+                        clearance,
+                        remember: vec![],
+                        groups: vec![],
+                    });
+                }
+                last = format!(
+                    "the smoothed corridor keeps {:.1} mm, below the margin",
+                    clearance * 1e3
+                );
+            }
+        }
+        Err(last)
+    }
+
+    /// Adopt a candidate: remember its sides and scales, measure it, and
+    /// return it as the plan.
+    fn adopt(&mut self, c: Candidate, method: PlanMethod, params: &PlannerParams) -> Plan {
+        for (i, side, scale) in &c.remember {
+            let name = &c.reports[*i].name;
+            self.memory.insert(
+                name.clone(),
+                Memory {
+                    side: *side,
+                    scale: *scale,
+                },
+            );
+        }
+        let mut plan = self.finish(
+            c.status,
+            c.pieces,
+            c.control,
+            c.reports,
+            c.repairs,
+            c.clearance,
+        );
+        plan.method = method;
+        plan.groups = c.groups;
+        plan.margin = params.margin;
+        plan
     }
 
     fn finish(
@@ -286,11 +625,13 @@ impl GtvpPlanner {
         self.previous = Some(samples);
         Plan {
             status,
+            method: PlanMethod::Gtvp,
             margin: self.params.margin,
             pieces,
             control_polygon,
             obstacles,
             repairs,
+            groups: vec![],
             metrics: Metrics {
                 length,
                 certified_clearance,
@@ -305,8 +646,8 @@ impl GtvpPlanner {
     fn refuse(
         &mut self,
         problem: &PlanningProblem,
-        blocking: Vec<String>,
-        reason: String,
+        params: &PlannerParams,
+        why: Infeasibility,
         clearance: f64,
     ) -> Plan {
         let obstacles = problem
@@ -314,23 +655,270 @@ impl GtvpPlanner {
             .iter()
             .map(|o| bare_report(&o.name, &o.shape, f64::NAN))
             .collect();
-        Plan {
-            status: PlanStatus::Infeasible,
-            margin: self.params.margin,
-            pieces: vec![],
-            control_polygon: vec![],
-            obstacles,
-            repairs: vec![],
-            metrics: Metrics {
-                length: 0.0,
-                certified_clearance: clearance,
-                min_radius: 0.0,
-                continuity: Continuity::G0,
-                change_from_previous: None,
-            },
-            infeasible: Some(Infeasibility { blocking, reason }),
+        Plan::refused(PlanMethod::Gtvp, params.margin, obstacles, why, clearance)
+    }
+}
+
+/// Step 3 (Mid, Algorithm 2) for every obstacle.
+fn mid_all(
+    line: &LineFrame,
+    problem: &PlanningProblem,
+    p: &PlannerParams,
+) -> Vec<Option<(f64, f64)>> {
+    problem
+        .obstacles
+        .iter()
+        .map(|o| mid(line, &o.shape, p.margin, p.mid))
+        .collect()
+}
+
+/// Every blocking obstacle a unit of its own.
+fn units_alone(intervals: &[Option<(f64, f64)>]) -> Vec<Unit> {
+    intervals
+        .iter()
+        .enumerate()
+        .filter_map(|(i, iv)| {
+            iv.map(|interval| Unit {
+                members: vec![i],
+                interval,
+            })
+        })
+        .collect()
+}
+
+/// Blocking obstacles grouped with every obstacle (blocking or not) closer
+/// to them than twice the margin: the centre line cannot pass between such
+/// a pair, so they are passed on one side. Groups joined through a common
+/// member merge. A non-blocking member extends the group's interval only
+/// by its own projection on the line when it has one.
+fn units_grouped(stage: &Stage<'_>) -> Vec<Unit> {
+    let obstacles = &stage.problem.obstacles;
+    let n = obstacles.len();
+    let reach = 2.0 * stage.params.margin;
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let circles: Vec<(Vec2, f64)> = obstacles
+        .iter()
+        .map(|o| o.shape.bounding_circle())
+        .collect();
+    for i in 0..n {
+        for j in i + 1..n {
+            if stage.intervals[i].is_none() && stage.intervals[j].is_none() {
+                continue;
+            }
+            let (ci, ri) = circles[i];
+            let (cj, rj) = circles[j];
+            if (ci - cj).norm() - ri - rj >= reach {
+                continue;
+            }
+            if shape_distance(&obstacles[i].shape, &obstacles[j].shape) < reach {
+                let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                parent[a.max(b)] = a.min(b);
+            }
         }
     }
+    let mut units: Vec<Unit> = Vec::new();
+    let mut unit_of_root: HashMap<usize, usize> = HashMap::new();
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        let u = *unit_of_root.entry(r).or_insert_with(|| {
+            units.push(Unit {
+                members: vec![],
+                interval: (f64::INFINITY, f64::NEG_INFINITY),
+            });
+            units.len() - 1
+        });
+        units[u].members.push(i);
+        if let Some((a, b)) = stage.intervals[i] {
+            let iv = &mut units[u].interval;
+            *iv = (iv.0.min(a), iv.1.max(b));
+        }
+    }
+    // Only units with a blocking member have a side.
+    units.retain(|u| u.interval.0 <= u.interval.1);
+    units
+}
+
+/// The units the search varies: all when few; else those holding an
+/// offending obstacle, then the nearest others along the line.
+fn searched_units(stage: &Stage<'_>, units: &[Unit], shortfall: &Shortfall) -> Vec<usize> {
+    if units.len() <= MAX_SEARCH_UNITS {
+        return (0..units.len()).collect();
+    }
+    let mid = |u: &Unit| 0.5 * (u.interval.0 + u.interval.1);
+    let focus: Vec<f64> = shortfall
+        .violators
+        .iter()
+        .map(|&i| {
+            let (c, _) = stage.problem.obstacles[i].shape.bounding_circle();
+            stage.line.to_line(c).x
+        })
+        .collect();
+    let mut order: Vec<(f64, usize)> = units
+        .iter()
+        .enumerate()
+        .map(|(k, u)| {
+            let d = focus
+                .iter()
+                .map(|f| (mid(u) - f).abs())
+                .fold(f64::INFINITY, f64::min);
+            (if d.is_finite() { d } else { mid(u) }, k)
+        })
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    order
+        .into_iter()
+        .take(MAX_SEARCH_UNITS)
+        .map(|(_, k)| k)
+        .collect()
+}
+
+/// For each obstacle, the unit it belongs to.
+fn unit_index(units: &[Unit], n: usize) -> Vec<Option<usize>> {
+    let mut out = vec![None; n];
+    for (u, unit) in units.iter().enumerate() {
+        for &i in &unit.members {
+            out[i] = Some(u);
+        }
+    }
+    out
+}
+
+/// Every unit's passing points lie inside the bounds: otherwise the side is
+/// impossible (the obstacle reaches past the workspace there).
+fn passing_inside(groups: &[Group], problem: &PlanningProblem) -> bool {
+    groups
+        .iter()
+        .flat_map(|g| &g.features.passing_points)
+        .all(|q| problem.bounds.contains(*q))
+}
+
+fn certify(pieces: &[Bezier], problem: &PlanningProblem, p: &PlannerParams) -> Vec<ObstacleBound> {
+    certify_all(
+        pieces,
+        problem.obstacles.iter().map(|o| &o.shape),
+        p.tolerance,
+        p.margin,
+    )
+}
+
+fn remember(units: &[Unit], sides: &[Side], scales: &[f64]) -> Vec<(usize, Side, f64)> {
+    units
+        .iter()
+        .enumerate()
+        .flat_map(|(u, unit)| unit.members.iter().map(move |&i| (i, sides[u], scales[u])))
+        .collect()
+}
+
+fn group_names(units: &[Unit], problem: &PlanningProblem) -> Vec<Vec<String>> {
+    units
+        .iter()
+        .filter(|u| u.members.len() > 1)
+        .map(|u| {
+            u.members
+                .iter()
+                .map(|&i| problem.obstacles[i].name.clone())
+                .collect()
+        })
+        .collect()
+}
+
+/// Exact distance between two shapes (0 when they overlap).
+fn shape_distance(a: &WorldShape, b: &WorldShape) -> f64 {
+    use crate::geometry::{point_shape_distance, segment_shape_distance};
+    match (a, b) {
+        (WorldShape::Circle { center, radius }, other)
+        | (other, WorldShape::Circle { center, radius }) => {
+            (point_shape_distance(*center, other) - radius).max(0.0)
+        }
+        (WorldShape::Polygon { vertices, .. }, other) => {
+            let m = vertices.len();
+            if other.contains(vertices[0]) {
+                return 0.0;
+            }
+            (0..m)
+                .map(|k| segment_shape_distance(vertices[k], vertices[(k + 1) % m], other))
+                .fold(f64::INFINITY, f64::min)
+        }
+    }
+}
+
+/// Arc length of the pieces, from their samples' chords.
+fn length(pieces: &[Bezier]) -> f64 {
+    pieces
+        .iter()
+        .map(|b| {
+            (0..METRIC_SAMPLES)
+                .map(|i| {
+                    let s0 = i as f64 / METRIC_SAMPLES as f64;
+                    let s1 = (i + 1) as f64 / METRIC_SAMPLES as f64;
+                    (b.eval(s1) - b.eval(s0)).norm()
+                })
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+/// The samples a plan is compared to the previous one by (as in `finish`).
+fn change_samples(basis: &BernsteinBasis, pieces: &[Bezier]) -> Vec<Vec2> {
+    let (mut pts, mut d1, mut d2) = (Vec::new(), Vec::new(), Vec::new());
+    let mut samples: Vec<Vec2> = Vec::with_capacity(pieces.len() * METRIC_SAMPLES);
+    for piece in pieces {
+        basis.sample(piece, &mut pts, &mut d1, &mut d2);
+        let skip = usize::from(!samples.is_empty()) * CHANGE_STRIDE;
+        samples.extend(pts.iter().skip(skip).step_by(CHANGE_STRIDE));
+    }
+    samples
+}
+
+/// Where the guided curve leaves its rays: the farthest points along d_start
+/// from x_start and against d_end from x_end whose rays are free.
+fn ray_points(problem: &PlanningProblem, checker: &Checker<'_>) -> Option<(Vec2, Vec2)> {
+    let along = |from: Vec2, dir: Vec2| {
+        GUIDED_RAYS
+            .iter()
+            .map(|r| from + dir * *r)
+            .find(|q| checker.segment_free(from, *q))
+    };
+    let a = along(problem.start, problem.start_direction)?;
+    let b = along(problem.end, -problem.end_direction)?;
+    Some((a, b))
+}
+
+/// The control polygon of a guided curve along `route`: on every leg, points
+/// `corner` apart over `degree` spacings next to each end, and at most `leg`
+/// apart between. A piece lies in the hull of `degree` + 1 consecutive
+/// points, so it stays within about `degree * corner` of the route: exactly
+/// on a leg's straight middle, cutting a corner only that much.
+fn corridor_polygon(route: &[Vec2], corner: f64, leg: f64, min_points: usize) -> Vec<Vec2> {
+    let degree = min_points.saturating_sub(1).max(1);
+    let mut out = Vec::with_capacity(route.len() * (2 * degree + 4));
+    out.extend(route.first());
+    for w in route.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = (b - a).norm();
+        if len <= 0.0 {
+            continue;
+        }
+        let near = (degree as f64 * corner).min(len / 2.0);
+        let fine = ((near / corner).ceil() as usize).max(1);
+        let middle = len - 2.0 * near;
+        let coarse = ((middle / leg).ceil() as usize).clamp(1, MAX_LEG_POINTS);
+        let at = |d: f64| a + (b - a) * (d / len);
+        out.extend((1..=fine).map(|i| at(near * i as f64 / fine as f64)));
+        if middle > 0.0 {
+            out.extend((1..=coarse).map(|i| at(near + middle * i as f64 / coarse as f64)));
+        }
+        out.extend((1..=fine).map(|i| at(len - near + near * i as f64 / fine as f64)));
+    }
+    pad_to(&mut out, min_points);
+    out
 }
 
 impl PartialOrd for Continuity {
@@ -523,29 +1111,33 @@ fn bare_report(name: &str, shape: &WorldShape, clearance: f64) -> ObstacleReport
     }
 }
 
+/// Per-obstacle reports: every obstacle's certified clearance, and for the
+/// members of a unit its features (a group's members share the group's).
 fn reports(
-    problem: &PlanningProblem,
-    line: &LineFrame,
-    intervals: &[Option<(f64, f64)>],
+    stage: &Stage<'_>,
+    units: &[Unit],
     groups: &[Group],
     bounds: &[ObstacleBound],
     sides: &[Side],
 ) -> Vec<ObstacleReport> {
-    problem
+    let unit_of = unit_index(units, stage.problem.obstacles.len());
+    stage
+        .problem
         .obstacles
         .iter()
         .enumerate()
         .map(|(i, o)| {
             let mut r = bare_report(&o.name, &o.shape, bounds[i].lower);
-            if let (Some((a, b)), Some(g)) = (intervals[i], groups.iter().find(|g| g.obstacle == i))
-            {
-                r.blocking = true;
-                r.x_left = Some(line.point_at(a));
-                r.x_right = Some(line.point_at(b));
+            let group = unit_of[i].and_then(|u| groups.iter().find(|g| g.unit == u));
+            if let (Some(u), Some(g)) = (unit_of[i], group) {
+                let (a, b) = units[u].interval;
+                r.blocking = stage.intervals[i].is_some();
+                r.x_left = Some(stage.line.point_at(a));
+                r.x_right = Some(stage.line.point_at(b));
                 r.center_point = Some(g.features.center_point);
                 r.feature_points = g.features.feature_points.clone();
                 r.fuzzy_center = g.features.fuzzy_center;
-                r.side = Some(sides[i]);
+                r.side = Some(sides[u]);
                 r.scale = Some(g.scale);
                 r.amplified_points = g.amplified.clone();
             }

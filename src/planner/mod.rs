@@ -79,5 +79,7 @@ pub use baseline::BaselineParams;
 pub use bezier::Bezier;
 pub use gtvp::GtvpPlanner;
 pub use interface::{PathPlanner, PlannerKind};
-pub use outcome::{Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanStatus, Repair};
+pub use outcome::{
+    Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanMethod, PlanStatus, Repair,
+};
 pub use problem::{Bounds, MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy};

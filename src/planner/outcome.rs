@@ -18,6 +18,29 @@ pub enum PlanStatus {
     Infeasible,
 }
 
+/// How the path was made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanMethod {
+    /// GTVP's construction from the obstacles' feature points (Algorithm 1).
+    Gtvp,
+    /// GTVP's curve through the waypoints of a sampling search's corridor
+    /// (the fallback when no side assignment certifies).
+    Guided,
+    /// A sampling planner's polyline (the baselines).
+    Sampling,
+}
+
+impl PlanMethod {
+    pub fn name(self) -> &'static str {
+        match self {
+            PlanMethod::Gtvp => "gtvp",
+            PlanMethod::Guided => "guided",
+            PlanMethod::Sampling => "sampling",
+        }
+    }
+}
+
 /// A repair step taken within one plan.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Repair {
@@ -90,6 +113,7 @@ pub struct Metrics {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
     pub status: PlanStatus,
+    pub method: PlanMethod,
     /// Required clearance of the centre line (m).
     pub margin: f64,
     /// The path; empty when infeasible.
@@ -98,6 +122,8 @@ pub struct Plan {
     pub control_polygon: Vec<Vec2>,
     pub obstacles: Vec<ObstacleReport>,
     pub repairs: Vec<Repair>,
+    /// Obstacles passed as one group (on one side), by name.
+    pub groups: Vec<Vec<String>>,
     pub metrics: Metrics,
     pub infeasible: Option<Infeasibility>,
 }
@@ -105,5 +131,35 @@ pub struct Plan {
 impl Plan {
     pub fn is_feasible(&self) -> bool {
         self.status != PlanStatus::Infeasible
+    }
+
+    /// The one refused plan: no path, the obstacles' reports (possibly
+    /// none), and why. `clearance` is what the best attempt reached (NaN
+    /// when nothing was tried).
+    pub fn refused(
+        method: PlanMethod,
+        margin: f64,
+        obstacles: Vec<ObstacleReport>,
+        why: Infeasibility,
+        clearance: f64,
+    ) -> Plan {
+        Plan {
+            status: PlanStatus::Infeasible,
+            method,
+            margin,
+            pieces: vec![],
+            control_polygon: vec![],
+            obstacles,
+            repairs: vec![],
+            groups: vec![],
+            metrics: Metrics {
+                length: 0.0,
+                certified_clearance: clearance,
+                min_radius: 0.0,
+                continuity: Continuity::G0,
+                change_from_previous: None,
+            },
+            infeasible: Some(why),
+        }
     }
 }

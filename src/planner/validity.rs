@@ -12,6 +12,7 @@
 
 use super::bezier::Bezier;
 use super::certify::certify_all;
+use super::outcome::Infeasibility;
 use super::problem::{Bounds, PlanningProblem};
 use crate::geometry::{
     Vec2, WorldShape, point_segment_distance, point_shape_distance, segment_shape_distance,
@@ -93,6 +94,55 @@ pub fn check_path(pieces: &[Bezier], problem: &PlanningProblem, margin: f64) -> 
         connects,
         margin,
     }
+}
+
+/// What makes a problem unplannable before any search: coordinates that are
+/// not finite numbers, x_start equal to x_end, or x_start or x_end outside
+/// the bounds or within `margin` of an obstacle (no path can start or end
+/// there). Every planner refuses with this, so they refuse alike.
+pub fn problem_fault(problem: &PlanningProblem, margin: f64) -> Option<Infeasibility> {
+    let finite = |p: Vec2| p.x.is_finite() && p.y.is_finite();
+    let refuse = |blocking: Vec<String>, reason: String| Some(Infeasibility { blocking, reason });
+    if ![
+        problem.start,
+        problem.end,
+        problem.start_direction,
+        problem.end_direction,
+    ]
+    .into_iter()
+    .chain([problem.bounds.min, problem.bounds.max])
+    .all(finite)
+    {
+        return refuse(
+            vec![],
+            "the task has coordinates that are not finite numbers".into(),
+        );
+    }
+    if let Some(o) = problem.obstacles.iter().find(|o| !o.shape.is_finite()) {
+        return refuse(
+            vec![o.name.clone()],
+            format!("obstacle `{}` has no finite pose at this instant", o.name),
+        );
+    }
+    if (problem.end - problem.start).norm() <= 0.0 {
+        return refuse(vec![], "x_start and x_end coincide".into());
+    }
+    for (p, what) in [(problem.start, "x_start"), (problem.end, "x_end")] {
+        if !problem.bounds.contains(p) {
+            return refuse(vec![], format!("{what} is outside the bounds"));
+        }
+        let near: Vec<String> = problem
+            .obstacles
+            .iter()
+            .filter(|o| point_shape_distance(p, &o.shape) < margin)
+            .map(|o| o.name.clone())
+            .collect();
+        if !near.is_empty() {
+            let reason = format!("{what} is within the margin of {}", near.join(", "));
+            return refuse(near, reason);
+        }
+    }
+    None
 }
 
 /// Point and segment queries against one problem's obstacles and bounds.

@@ -23,6 +23,13 @@ use crate::planner::{
 };
 use crate::robot::SnakeModel;
 
+/// Largest coordinate or length a scene may give (m): beyond it the
+/// workspace is not a manipulator's, and it keeps the work of a plan bounded.
+pub const MAX_LENGTH: f64 = 1000.0;
+
+/// Most obstacles a scene may have.
+pub const MAX_OBSTACLES: usize = 1000;
+
 /// The unit lengths are written in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Units {
@@ -203,6 +210,31 @@ impl Scene {
             .collect()
     }
 
+    /// The first obstacle whose motion law is not a finite number at `t`,
+    /// said with the obstacle, the field and the expression (a law may be
+    /// undefined at an instant the load-time check did not sample).
+    pub fn motion_fault(&self, t: f64) -> Option<String> {
+        self.obstacles.iter().find_map(|o| {
+            let fields = [
+                ("x", Some(&o.motion.x)),
+                ("y", Some(&o.motion.y)),
+                ("theta", o.motion.theta.as_ref()),
+            ];
+            fields.into_iter().find_map(|(field, e)| {
+                let e = e?;
+                let v = e.eval(t);
+                (!v.is_finite()).then(|| {
+                    format!(
+                        "{}: obstacle `{}`: {field}: `{}` is {v} at t = {t} s, not a finite number",
+                        self.path.display(),
+                        o.name,
+                        e.text()
+                    )
+                })
+            })
+        })
+    }
+
     /// The pose of one obstacle at `t` (SI).
     pub fn pose_at(&self, o: &SceneObstacle, t: f64) -> Pose2 {
         let (x, y, theta) = o.motion.eval(t);
@@ -298,6 +330,24 @@ impl Loader<'_> {
         }
     }
 
+    /// [`MAX_LENGTH`] in the scene's units, for messages.
+    fn max_length(&self, s: f64) -> String {
+        let unit = if s == 1.0 { "m" } else { "mm" };
+        format!("{} {unit}", MAX_LENGTH / s)
+    }
+
+    /// A positive length in scene units, at most [`MAX_LENGTH`], in metres.
+    fn length(&self, v: &Spanned<f64>, item: &str, field: &str, s: f64) -> Result<f64, SceneError> {
+        let x = self.positive(v, item, field)?;
+        if x * s > MAX_LENGTH {
+            return Err(self
+                .err(v.span(), format!("must be at most {}", self.max_length(s)))
+                .item(item)
+                .field(field));
+        }
+        Ok(x * s)
+    }
+
     fn point(
         &self,
         v: &Spanned<[f64; 2]>,
@@ -309,6 +359,12 @@ impl Loader<'_> {
         if !(x.is_finite() && y.is_finite()) {
             return Err(self
                 .err(v.span(), "must be two finite numbers")
+                .item(item)
+                .field(field));
+        }
+        if x.abs() * s > MAX_LENGTH || y.abs() * s > MAX_LENGTH {
+            return Err(self
+                .err(v.span(), format!("must be within ±{}", self.max_length(s)))
                 .item(item)
                 .field(field));
         }
@@ -355,7 +411,7 @@ impl Loader<'_> {
                 v * s
             },
             deploy_speed: match &t.deploy_speed {
-                Some(v) => self.positive(v, item, "deploy_speed")? * s,
+                Some(v) => self.length(v, item, "deploy_speed", s)?,
                 None => 0.2,
             },
             bounds: Bounds::around(Vec2::zeros(), Vec2::zeros()),
@@ -374,13 +430,19 @@ impl Loader<'_> {
                     min: Vec2::new(lo[0], lo[1]) * s,
                     max: Vec2::new(hi[0], hi[1]) * s,
                 };
-                let finite = lo.iter().chain(&hi).all(|v| v.is_finite());
+                let finite = lo
+                    .iter()
+                    .chain(&hi)
+                    .all(|v| v.is_finite() && v.abs() * s <= MAX_LENGTH);
                 let ordered = bounds.min.x < bounds.max.x && bounds.min.y < bounds.max.y;
                 if !(finite && ordered) {
                     return Err(self
                         .err(
                             b.span(),
-                            "must be [[x_min, y_min], [x_max, y_max]] with min < max",
+                            format!(
+                                "must be [[x_min, y_min], [x_max, y_max]] with min < max, within ±{}",
+                                self.max_length(s)
+                            ),
                         )
                         .item(item)
                         .field("bounds"));
@@ -413,6 +475,16 @@ impl Loader<'_> {
             None => PlannerSettings::default(),
         };
 
+        if raw.obstacles.len() > MAX_OBSTACLES {
+            return Err(SceneError::new(
+                self.path,
+                format!(
+                    "{} obstacles: a scene may have at most {MAX_OBSTACLES}",
+                    raw.obstacles.len()
+                ),
+            )
+            .field("obstacles"));
+        }
         let mut obstacles: Vec<SceneObstacle> = Vec::with_capacity(raw.obstacles.len());
         for o in &raw.obstacles {
             let ob = self.obstacle(o, s, duration)?;
@@ -465,7 +537,7 @@ impl Loader<'_> {
         };
         let len = |v: &Option<Spanned<f64>>, field: &str| -> Result<Option<f64>, SceneError> {
             v.as_ref()
-                .map(|x| self.positive(x, item, field).map(|x| x * s))
+                .map(|x| self.length(x, item, field, s))
                 .transpose()
         };
         let scale = match &p.scale {
@@ -574,7 +646,7 @@ impl Loader<'_> {
             }
         }
         let height = match &def.height {
-            Some(h) => self.positive(h, &item, "height")? * s,
+            Some(h) => self.length(h, &item, "height", s)?,
             None => 0.1,
         };
         Ok(SceneObstacle {
@@ -592,10 +664,15 @@ impl Loader<'_> {
                 .field("shape")
         };
         let pos = |x: f64, what: &str| -> Result<f64, SceneError> {
-            if x.is_finite() && x > 0.0 {
-                Ok(x * s)
-            } else {
+            if !(x.is_finite() && x > 0.0) {
                 Err(bad(format!("`{what}` must be a positive number")))
+            } else if x * s > MAX_LENGTH {
+                Err(bad(format!(
+                    "`{what}` must be at most {}",
+                    self.max_length(s)
+                )))
+            } else {
+                Ok(x * s)
             }
         };
         Ok(match v.get_ref() {
@@ -647,6 +724,15 @@ impl Loader<'_> {
                 }
                 if vertices.iter().flatten().any(|x| !x.is_finite()) {
                     return Err(bad("vertices must be finite numbers".into()));
+                }
+                if vertices.iter().flatten().any(|x| x.abs() * s > MAX_LENGTH) {
+                    return Err(bad(format!(
+                        "vertices must be within ±{}",
+                        self.max_length(s)
+                    )));
+                }
+                if vertices.len() > 10_000 {
+                    return Err(bad("a polygon may have at most 10000 vertices".into()));
                 }
                 let pts: Vec<Vec2> = vertices
                     .iter()

@@ -15,10 +15,14 @@ use super::world::{SimError, SimWorld};
 use crate::planner::{BaselineParams, PathPlanner, PlanStatus, PlannerKind};
 use crate::robot::{RobotError, SnakeModel};
 use crate::scene::Scene;
+use crate::stats::Stats;
 
 /// A simulated joint this far past its limit (rad) means the physics diverged:
 /// the springs are capped at the joint effort and cannot push it there.
 const DIVERGED_JOINT_EXCESS: f64 = 0.5;
+
+/// Most physics steps in one run (the summary keeps a plan time per replan).
+pub const MAX_STEPS: usize = 10_000_000;
 
 /// Overrides of the scene's timing and robot.
 #[derive(Debug, Clone, Default)]
@@ -44,6 +48,9 @@ pub enum RunError {
     Sim(#[from] SimError),
     #[error("{0}")]
     Options(String),
+    /// A motion law that is not a finite number at some instant of the run.
+    #[error("{0}")]
+    Motion(String),
 }
 
 /// Everything an observer may read about one physics step.
@@ -89,29 +96,6 @@ impl Minimum {
     }
 }
 
-/// Median, p99 and max of a sample.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
-pub struct Percentiles {
-    pub median: f64,
-    pub p99: f64,
-    pub max: f64,
-}
-
-impl Percentiles {
-    pub fn of(mut v: Vec<f64>) -> Self {
-        if v.is_empty() {
-            return Self::default();
-        }
-        v.sort_by(f64::total_cmp);
-        let q = |f: f64| v[((v.len() - 1) as f64 * f).round() as usize];
-        Self {
-            median: q(0.5),
-            p99: q(0.99),
-            max: q(1.0),
-        }
-    }
-}
-
 /// The outcome of a run (SI units).
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct RunSummary {
@@ -142,7 +126,7 @@ pub struct RunSummary {
     pub infeasible_ticks: usize,
     /// Feasible plans that were not adopted (they would have made the body jump or touch).
     pub rejected_ticks: usize,
-    pub plan_time_us: Percentiles,
+    pub plan_time_us: Stats,
     /// Largest |target - actual| over revolute joints (rad), and its RMS over the run.
     pub joint_error_max: f64,
     pub joint_error_rms: f64,
@@ -226,6 +210,13 @@ pub fn run(
             )));
         }
     }
+    let steps = duration / scene.dt;
+    if steps > MAX_STEPS as f64 {
+        return Err(RunError::Options(format!(
+            "{duration} s in steps of {} s is {steps:.0} physics steps; a run may have at most {MAX_STEPS}",
+            scene.dt
+        )));
+    }
     let urdf = options
         .robot
         .clone()
@@ -306,7 +297,7 @@ pub fn run_with(
         retreats: 0,
         infeasible_ticks: 0,
         rejected_ticks: 0,
-        plan_time_us: Percentiles::default(),
+        plan_time_us: Stats::default(),
         joint_error_max: 0.0,
         joint_error_rms: 0.0,
         tip_error_max: 0.0,
@@ -328,6 +319,9 @@ pub fn run_with(
     let reach = 2.0 * (robot.body_length() + (scene.task.end - scene.task.start).norm());
     for step in 1..=steps {
         let t = step as f64 * scene.dt;
+        if let Some(fault) = scene.motion_fault(t) {
+            return Err(RunError::Motion(fault));
+        }
         world.move_obstacles(scene, t);
         let obstacles = scene.obstacles_at(t);
         let report = ((step - 1) % every == 0).then(|| controller.replan(&scene.problem_at(t)));
@@ -436,7 +430,7 @@ pub fn run_with(
         .iter()
         .filter(|i| i.mode == Mode::Retreating)
         .count();
-    s.plan_time_us = Percentiles::of(plan_times);
+    s.plan_time_us = Stats::of(&plan_times);
     s.joint_error_rms = if error_n > 0 {
         (error_sq / error_n as f64).sqrt()
     } else {

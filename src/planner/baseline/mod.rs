@@ -30,9 +30,9 @@ use rand::rngs::StdRng;
 
 use super::bezier::Bezier;
 use super::interface::PathPlanner;
-use super::outcome::{Continuity, Infeasibility, Metrics, Plan, PlanStatus};
+use super::outcome::{Continuity, Infeasibility, Metrics, Plan, PlanMethod, PlanStatus};
 use super::problem::{Bounds, PlanningProblem};
-use super::validity::{Checker, check_path};
+use super::validity::{Checker, check_path, problem_fault};
 use crate::geometry::Vec2;
 
 /// Settings of the sampling planners (OMPL's defaults where OMPL has one).
@@ -138,25 +138,32 @@ fn trace_back(points: &[Vec2], parent: &[usize], leaf: usize) -> Vec<Vec2> {
     path
 }
 
-/// Refuse when x_start or x_end itself is too close: no sampling can help.
-fn endpoints_fault(problem: &PlanningProblem, checker: &Checker<'_>) -> Option<Infeasibility> {
-    for (p, what) in [(problem.start, "x_start"), (problem.end, "x_end")] {
-        if !checker.point_free(p, checker.margin()) {
-            let blocking = problem
-                .obstacles
-                .iter()
-                .filter(|o| crate::geometry::point_shape_distance(p, &o.shape) < checker.margin())
-                .map(|o| o.name.clone())
-                .collect::<Vec<_>>();
-            let reason = if blocking.is_empty() {
-                format!("{what} is outside the bounds")
-            } else {
-                format!("{what} is within the margin of {}", blocking.join(", "))
-            };
-            return Some(Infeasibility { blocking, reason });
-        }
+/// A corridor from x_start to x_end for GTVP's guided fallback: RRT's path
+/// (every edge exact against the checker's margin), shortcut greedily.
+pub(crate) fn corridor(
+    problem: &PlanningProblem,
+    checker: &Checker<'_>,
+    params: &BaselineParams,
+    rng: &mut StdRng,
+) -> Result<Vec<Vec2>, Infeasibility> {
+    rrt::search(problem, checker, params, rng).map(|path| shortcut(&path, checker))
+}
+
+/// Greedy shortcutting: from each kept point, jump to the farthest later
+/// point that a free segment reaches (the next one always does).
+fn shortcut(path: &[Vec2], checker: &Checker<'_>) -> Vec<Vec2> {
+    let mut out = Vec::with_capacity(path.len());
+    let mut i = 0;
+    out.extend(path.first());
+    while i + 1 < path.len() {
+        let j = (i + 2..path.len())
+            .rev()
+            .find(|&j| checker.segment_free(path[i], path[j]))
+            .unwrap_or(i + 1);
+        out.push(path[j]);
+        i = j;
     }
-    None
+    out
 }
 
 /// The sampling algorithms.
@@ -188,10 +195,10 @@ impl PathPlanner for SamplingPlanner {
 
     fn plan(&mut self, problem: &PlanningProblem, extra_margin: f64) -> Plan {
         let margin = self.margin + extra_margin.max(0.0);
-        let checker = Checker::new(problem, margin);
-        if let Some(why) = endpoints_fault(problem, &checker) {
+        if let Some(why) = problem_fault(problem, margin) {
             return refusal(margin, why);
         }
+        let checker = Checker::new(problem, margin);
         let (params, rng) = (&self.params, &mut self.rng);
         let found = match self.algorithm {
             Algorithm::Rrt => rrt::search(problem, &checker, params, rng),
@@ -250,11 +257,13 @@ fn finish(problem: &PlanningProblem, margin: f64, found: Result<Vec<Vec2>, Infea
     });
     Plan {
         status: PlanStatus::Certified,
+        method: PlanMethod::Sampling,
         margin,
         pieces,
         control_polygon: points,
         obstacles: vec![],
         repairs: vec![],
+        groups: vec![],
         metrics: Metrics {
             length,
             certified_clearance: check.clearance,
@@ -275,22 +284,7 @@ fn finish(problem: &PlanningProblem, margin: f64, found: Result<Vec<Vec2>, Infea
 }
 
 fn refusal(margin: f64, why: Infeasibility) -> Plan {
-    Plan {
-        status: PlanStatus::Infeasible,
-        margin,
-        pieces: vec![],
-        control_polygon: vec![],
-        obstacles: vec![],
-        repairs: vec![],
-        metrics: Metrics {
-            length: 0.0,
-            certified_clearance: f64::NAN,
-            min_radius: 0.0,
-            continuity: Continuity::G0,
-            change_from_previous: None,
-        },
-        infeasible: Some(why),
-    }
+    Plan::refused(PlanMethod::Sampling, margin, vec![], why, f64::NAN)
 }
 
 /// Draw a goal-biased sample.

@@ -5,7 +5,10 @@
 
 use rand::rngs::StdRng;
 
-use super::{BaselineParams, biased_sample, nearest, steer, trace_back};
+use kdtree::KdTree;
+use kdtree::distance::squared_euclidean;
+
+use super::{BaselineParams, biased_sample, steer, trace_back};
 use crate::geometry::Vec2;
 use crate::planner::outcome::Infeasibility;
 use crate::planner::problem::PlanningProblem;
@@ -22,12 +25,18 @@ pub(super) fn search(
     let goal = problem.end;
     let mut points = vec![problem.start];
     let mut parent = vec![0usize];
+    // Nearest-node queries by k-d tree: the search's cost grows as n log n, not n^2.
+    let mut tree: KdTree<f64, usize, [f64; 2]> = KdTree::with_capacity(2, 64);
+    let _ = tree.add([problem.start.x, problem.start.y], 0);
     if (goal - problem.start).norm() <= range && checker.segment_free(problem.start, goal) {
         return Ok(vec![problem.start, goal]);
     }
     for _ in 0..params.max_samples {
         let q = biased_sample(problem, params.goal_bias, rng);
-        let near = nearest(&points, q);
+        let near = match tree.nearest(&[q.x, q.y], 1, &squared_euclidean) {
+            Ok(found) => found.first().map_or(0, |(_, i)| **i),
+            Err(_) => continue,
+        };
         let new = steer(points[near], q, range);
         if (new - points[near]).norm_squared() == 0.0 || !checker.segment_free(points[near], new) {
             continue;
@@ -35,6 +44,7 @@ pub(super) fn search(
         points.push(new);
         parent.push(near);
         let leaf = points.len() - 1;
+        let _ = tree.add([new.x, new.y], leaf);
         if (goal - new).norm() <= range && checker.segment_free(new, goal) {
             let mut path = trace_back(&points, &parent, leaf);
             if new != goal {
