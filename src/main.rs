@@ -72,6 +72,11 @@ enum Command {
         /// jump) or `always` (every feasible plan, the paper's protocol; unsafe).
         #[arg(long, default_value = "checked")]
         adopt: Adoption,
+        /// How the controller predicts the obstacles: `observed` (from their
+        /// observed poses, as a robot would) or `laws` (an oracle reading the
+        /// scene's motion laws, to compare against).
+        #[arg(long, default_value = "observed")]
+        predict: gtvp::sim::forecast::Prediction,
         /// Write the summary as JSON.
         #[arg(long)]
         summary: Option<PathBuf>,
@@ -200,6 +205,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             planner,
             seed,
             adopt,
+            predict,
             summary,
             trace,
             check,
@@ -218,6 +224,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 seed,
                 baseline: BaselineParams::default(),
                 adoption: adopt,
+                prediction: predict,
             };
             let sink = match (save, spawn, connect, no_record) {
                 (_, _, _, true) => None,

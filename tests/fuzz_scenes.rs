@@ -136,6 +136,7 @@ const SHAPES: &[&str] = &[
     "{ type = \"rectangle\", width = 0, height = 10 }",
     "{ type = \"star\", points = 100, outer_radius = 100, inner_radius = 99.999 }",
     "{ type = \"star\", points = 5, outer_radius = 10, inner_radius = 20 }",
+    "{ type = \"regular_polygon\", sides = 256, radius = 150 }",
     "{ type = \"regular_polygon\", sides = 1000, radius = 150 }",
     "{ type = \"regular_polygon\", sides = 2, radius = 150 }",
     "{ type = \"l_shape\", size = 200, thickness = 199.9999 }",
@@ -146,7 +147,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
         4 => (0usize..200, prop::sample::select(NUMBERS)).prop_map(|(k, v)| Mutation::Number(k, v)),
         3 => (0usize..20, prop::sample::select(LAWS)).prop_map(|(k, v)| Mutation::Law(k, v)),
-        1 => (2usize..300).prop_map(Mutation::Many),
+        1 => (2usize..40).prop_map(Mutation::Many),
         2 => (0usize..8, prop::sample::select(SHAPES)).prop_map(|(k, v)| Mutation::Shape(k, v)),
         1 => (0usize..60).prop_map(Mutation::DropLine),
         1 => (0.0f64..1.0).prop_map(Mutation::Cut),

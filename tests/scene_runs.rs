@@ -132,3 +132,55 @@ fn obstacle_parked_on_x_end_is_refused_handled_safely_and_fails_check() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Issue 9's fast crossing: a disc crosses the deployed body at 40 mm/s.
+/// Planning ahead on the predicted disc starts the retreat before the path
+/// switches sides, and the body keeps the safety distance at every step
+/// (before the look-ahead it came within 1.9 mm).
+#[test]
+fn fast_crossing_retreats_early_and_keeps_the_safety_distance() {
+    let s = run_scene("fast_crossing");
+    assert!(
+        s.min_clearance.value >= s.safety_distance,
+        "clearance {} at t = {}",
+        s.min_clearance.value,
+        s.min_clearance.t
+    );
+    assert_eq!(s.contact_steps, 0);
+    assert_eq!(s.infeasible_ticks, 0);
+    assert!(s.diverged_at.is_none());
+    // The retreat starts well before the crossing at t = 32.5 s.
+    let first = s
+        .intervals
+        .iter()
+        .find(|i| i.mode == Mode::Retreating)
+        .expect("a retreat");
+    assert!(first.start < 30.0, "retreat from {}", first.start);
+    assert!(s.deployed_at.is_some());
+}
+
+/// Issue 9's 200 s continuation of the five motion laws, run in full. GTVP
+/// finds a plan at every replan (the side search and the guided fallback),
+/// and the body never touches; it still comes below the safety distance
+/// after 100 s, where the obstacles move onto the path it retreats along,
+/// and the controller says so ("no safe command") instead of hiding it.
+#[test]
+fn five_obstacles_200_plans_throughout_and_never_touches() {
+    let s = run_scene("five_obstacles_200");
+    assert_eq!(s.infeasible_ticks, 0);
+    assert_eq!(s.contact_steps, 0);
+    assert!(s.diverged_at.is_none());
+    // Up to 100 s it is the reference scene: the closest approach comes after.
+    assert!(
+        s.min_clearance.t > 100.0,
+        "closest at t = {}",
+        s.min_clearance.t
+    );
+    if s.min_clearance.value < s.safety_distance {
+        assert!(
+            !s.unavoidable.is_empty(),
+            "below the safety distance at t = {} without a reported moment",
+            s.min_clearance.t
+        );
+    }
+}

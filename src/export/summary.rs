@@ -20,6 +20,7 @@ pub fn summary_json(s: &RunSummary, scene: &Scene) -> Value {
         "robot": s.robot,
         "planner": s.planner,
         "adoption": s.adoption,
+        "prediction": s.prediction,
         "units": scene.units.symbol(),
         "duration": s.duration,
         "dt": s.dt,
@@ -53,6 +54,18 @@ pub fn summary_json(s: &RunSummary, scene: &Scene) -> Value {
         "largest_deflection_rad": s.largest_deflection,
         "clamped_steps": s.clamped_steps,
         "diverged_at": s.diverged_at,
+        "unavoidable": s.unavoidable.iter().map(|e| json!({
+            "t": e.t,
+            "obstacle": e.obstacle,
+            "predicted_clearance": e.predicted_clearance * k,
+            "clearance": e.clearance * k,
+            "closing_speed": e.closing_speed * k,
+            "retract_speed": e.retract_speed * k,
+            "time_to_safety": e.time_to_safety,
+            "time_to_retract": e.time_to_retract,
+            "first_observable": e.first_observable,
+            "unavoidable": e.unavoidable,
+        })).collect::<Vec<_>>(),
         "wall_seconds": s.wall_seconds,
         "sim_seconds_per_wall_second": s.sim_seconds_per_wall_second,
         "check_failures": s.check_failures(),
@@ -131,6 +144,33 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
     line(
         "infeasible / rejected ticks",
         format!("{} / {}", s.infeasible_ticks, s.rejected_ticks),
+    );
+    let events: Vec<String> = s
+        .unavoidable
+        .iter()
+        .map(|e| {
+            format!(
+                "{:.2} s {} ({}: {:.0} {u}/s, {:.2} s left, retract {:.2} s)",
+                e.t,
+                e.obstacle,
+                if e.unavoidable {
+                    "unavoidable"
+                } else {
+                    "avoidable"
+                },
+                e.closing_speed * k,
+                e.time_to_safety,
+                e.time_to_retract
+            )
+        })
+        .collect();
+    line(
+        "no safe command",
+        if events.is_empty() {
+            "never".to_string()
+        } else {
+            events.join(", ")
+        },
     );
     line(
         "plan time",

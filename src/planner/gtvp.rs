@@ -65,7 +65,7 @@ const SEARCH_REPAIRS: usize = 4;
 /// The guided corridor searches: extra clearance (m) over the margin, which
 /// the smoothed curve may stray from the corridor by, and the search's sample
 /// budget. Roomy first (a comfortable path), then tight (a narrow passage).
-const GUIDED_SEARCHES: [(f64, usize); 2] = [(0.02, 1500), (0.002, 3000)];
+const GUIDED_SEARCHES: [(f64, usize); 3] = [(0.02, 1000), (0.002, 2000), (0.0002, 4000)];
 /// Refinements of the corner spacing per corridor.
 const GUIDED_REFINEMENTS: usize = 3;
 /// Lengths tried for the start and end rays of the guided curve (m).
@@ -166,9 +166,19 @@ impl GtvpPlanner {
         self.plan_with_extra_margin(problem, 0.0)
     }
 
+    /// Plan with the construction and the side search only, without the
+    /// guided fallback: quick enough to plan several instants ahead.
+    pub fn plan_construction(&mut self, problem: &PlanningProblem) -> Plan {
+        self.plan_stages(problem, 0.0, false)
+    }
+
     /// Plan with the margin raised by `extra` (m) for this call: for a caller
     /// that finds the body it places on a path too close to an obstacle.
     pub fn plan_with_extra_margin(&mut self, problem: &PlanningProblem, extra: f64) -> Plan {
+        self.plan_stages(problem, extra, true)
+    }
+
+    fn plan_stages(&mut self, problem: &PlanningProblem, extra: f64, guided: bool) -> Plan {
         let mut params = self.params.clone();
         params.margin += extra.max(0.0);
         if let Some(why) = problem_fault(problem, params.margin) {
@@ -192,31 +202,55 @@ impl GtvpPlanner {
             Ok(c) => return self.adopt(c, PlanMethod::Gtvp, &params),
             Err(s) => s,
         };
+        if extra > 0.0 {
+            // A raised margin asks for more room on the same sides (the
+            // controller's retry when the body would cut a detour), not for
+            // another way round: that is asked at the planner's own margin.
+            return self.refuse_shortfall(
+                problem,
+                &params,
+                &shortfall,
+                "the raised margin is not met on the remembered sides".into(),
+            );
+        }
         if let Some(c) = self.search_sides(&stage, &shortfall) {
             return self.adopt(c, PlanMethod::Gtvp, &params);
         }
+        if !guided {
+            let rest = "the guided fallback was not asked for".to_string();
+            return self.refuse_shortfall(problem, &params, &shortfall, rest);
+        }
         match self.guided(&stage) {
             Ok(c) => self.adopt(c, PlanMethod::Guided, &params),
-            Err(search) => {
-                let blocking: Vec<String> = shortfall
-                    .violators
-                    .iter()
-                    .map(|&i| problem.obstacles[i].name.clone())
-                    .collect();
-                let reason = format!(
-                    "no side assignment certifies (best clearance {:.1} mm, margin {:.1} mm, below it: {}) and {search}",
-                    shortfall.clearance * 1e3,
-                    params.margin * 1e3,
-                    if blocking.is_empty() {
-                        "none".to_string()
-                    } else {
-                        blocking.join(", ")
-                    }
-                );
-                let why = Infeasibility { blocking, reason };
-                self.refuse(problem, &params, why, shortfall.clearance)
-            }
+            Err(search) => self.refuse_shortfall(problem, &params, &shortfall, search),
         }
+    }
+
+    /// The refusal after every stage: what the construction reached, and why the rest failed.
+    fn refuse_shortfall(
+        &mut self,
+        problem: &PlanningProblem,
+        params: &PlannerParams,
+        shortfall: &Shortfall,
+        rest: String,
+    ) -> Plan {
+        let blocking: Vec<String> = shortfall
+            .violators
+            .iter()
+            .map(|&i| problem.obstacles[i].name.clone())
+            .collect();
+        let reason = format!(
+            "no side assignment certifies (best clearance {:.1} mm, margin {:.1} mm, below it: {}) and {rest}",
+            shortfall.clearance * 1e3,
+            params.margin * 1e3,
+            if blocking.is_empty() {
+                "none".to_string()
+            } else {
+                blocking.join(", ")
+            }
+        );
+        let why = Infeasibility { blocking, reason };
+        self.refuse(problem, params, why, shortfall.clearance)
     }
 
     /// Steps 4-7 on every blocking obstacle alone, from the remembered sides

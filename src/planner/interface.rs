@@ -18,6 +18,15 @@ pub trait PathPlanner {
     /// A plan for the problem at the current instant (certified, repaired or
     /// infeasible), keeping `extra_margin` (m) more than the planner's own margin.
     fn plan(&mut self, problem: &PlanningProblem, extra_margin: f64) -> Plan;
+    /// A copy with the same state, to plan ahead on predicted obstacles
+    /// without changing what this planner remembers.
+    fn fork(&self) -> Box<dyn PathPlanner>;
+    /// A quick plan on predicted obstacles, for looking ahead: `None` when
+    /// this planner does not offer one (the sampling planners: a search per
+    /// predicted instant would cost more than the replan period).
+    fn plan_ahead(&mut self, _problem: &PlanningProblem) -> Option<Plan> {
+        None
+    }
 }
 
 impl PathPlanner for GtvpPlanner {
@@ -27,6 +36,14 @@ impl PathPlanner for GtvpPlanner {
 
     fn plan(&mut self, problem: &PlanningProblem, extra_margin: f64) -> Plan {
         self.plan_with_extra_margin(problem, extra_margin)
+    }
+
+    fn fork(&self) -> Box<dyn PathPlanner> {
+        Box::new(self.clone())
+    }
+
+    fn plan_ahead(&mut self, problem: &PlanningProblem) -> Option<Plan> {
+        Some(self.plan_construction(problem))
     }
 }
 

@@ -29,6 +29,9 @@ pub const MAX_LENGTH: f64 = 1000.0;
 
 /// Most obstacles a scene may have.
 pub const MAX_OBSTACLES: usize = 1000;
+/// Most polygon vertices over all of a scene's obstacles (a circle counts
+/// one): the planner's work per plan grows with them.
+pub const MAX_VERTICES: usize = 4096;
 
 /// The unit lengths are written in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -497,6 +500,20 @@ impl Loader<'_> {
             obstacles.push(ob);
         }
 
+        let vertices: usize = obstacles
+            .iter()
+            .map(|o| match &o.shape {
+                Shape::Circle { .. } => 1,
+                Shape::Polygon { vertices, .. } => vertices.len(),
+            })
+            .sum();
+        if vertices > MAX_VERTICES {
+            return Err(SceneError::new(
+                self.path,
+                format!("the obstacles have {vertices} vertices in all: a scene may have at most {MAX_VERTICES}"),
+            )
+            .field("obstacles"));
+        }
         let name = raw.name.clone().unwrap_or_else(|| {
             self.path
                 .file_stem()
@@ -684,8 +701,10 @@ impl Loader<'_> {
             }
             ShapeDef::Triangle { side } => Shape::triangle(pos(*side, "side")?),
             ShapeDef::RegularPolygon { sides, radius } => {
-                if !(3..=1000).contains(sides) {
-                    return Err(bad("`sides` must be between 3 and 1000".into()));
+                if !(3..=256).contains(sides) {
+                    return Err(bad(
+                        "`sides` must be between 3 and 256 (a circle is a shape too)".into(),
+                    ));
                 }
                 Shape::regular_polygon(*sides as usize, pos(*radius, "radius")?)
             }
@@ -731,8 +750,8 @@ impl Loader<'_> {
                         self.max_length(s)
                     )));
                 }
-                if vertices.len() > 10_000 {
-                    return Err(bad("a polygon may have at most 10000 vertices".into()));
+                if vertices.len() > 1024 {
+                    return Err(bad("a polygon may have at most 1024 vertices".into()));
                 }
                 let pts: Vec<Vec2> = vertices
                     .iter()

@@ -16,7 +16,8 @@
 
 use std::time::Instant;
 
-use crate::geometry::{Vec2, point_segment_distance, segment_shape_distance};
+use super::forecast::Forecast;
+use crate::geometry::{Vec2, WorldShape, point_segment_distance, segment_shape_distance};
 use crate::planner::{Bezier, Obstacle, PathPlanner, Plan, PlanStatus, PlanningProblem};
 use crate::robot::{ArcLengthPath, BodyTargets, FollowTheLeader, SnakeModel};
 
@@ -28,6 +29,25 @@ const BLEND: f64 = 0.1;
 const ARRIVAL: f64 = 0.1;
 /// Per replan, a remembered extra margin shrinks by this much (m).
 const MARGIN_RELAX: f64 = 0.0005;
+/// Step of the predicted timeline (s).
+const PREDICT_STEP: f64 = 0.04;
+/// The horizon goes on this long past full retraction (s).
+const HORIZON_EXTRA: f64 = 0.3;
+/// What a command must keep over the safety distance in the forecast (m):
+/// room for the motion between predicted instants and for tracking.
+const PREDICT_BUFFER: f64 = 0.003;
+/// The forecast looks no further than this (s), however slow the retreat.
+const MAX_HORIZON: f64 = 10.0;
+/// Events for one obstacle closer together than this (s) are one event.
+const EVENT_GAP: f64 = 1.0;
+/// How far ahead the controller plans on the predicted obstacles (s).
+const LOOK_AHEAD: [f64; 8] = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0];
+/// Planning ahead goes this much beyond a full retreat's time (s): the held
+/// path must be left before the obstacle closes in on it, not only before
+/// the switch.
+const LOOK_FURTHER: f64 = 2.0;
+/// Time to react (a replan, the blend, tracking) added to a retreat's (s).
+const REACTION: f64 = 0.4;
 
 /// What the body is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -84,6 +104,32 @@ impl std::str::FromStr for Adoption {
     }
 }
 
+/// A moment when no command could keep the safety distance in the forecast.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Unavoidable {
+    pub t: f64,
+    pub obstacle: String,
+    /// Predicted clearance of the best command (m).
+    pub predicted_clearance: f64,
+    /// Clearance of the body when it was declared (m).
+    pub clearance: f64,
+    /// The obstacle's predicted speed, an upper bound of how fast it closes in (m/s).
+    pub closing_speed: f64,
+    /// How fast the body retracts (m/s).
+    pub retract_speed: f64,
+    /// (clearance - safety distance) / closing speed: how long the distance lasts (s).
+    pub time_to_safety: f64,
+    /// Deployed length / retract speed: how long getting out of the way takes (s).
+    pub time_to_retract: f64,
+    /// At the previous decision the full retreat was still predicted safe:
+    /// the approach became observable only now.
+    pub first_observable: bool,
+    /// The arithmetic: the approach was first observable now, and the
+    /// distance lasts less than retracting takes. Otherwise the controller
+    /// should have acted earlier.
+    pub unavoidable: bool,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerConfig {
     /// Tip speed along the path when deploying (m/s).
@@ -96,6 +142,10 @@ pub struct ControllerConfig {
     /// Largest key-node displacement accepted when adopting a plan (m).
     pub jump_limit: f64,
     pub adoption: Adoption,
+    /// Time between replans (s): a command holds at least this long.
+    pub replan_period: f64,
+    /// When the run ends (s): nothing beyond it is planned ahead for.
+    pub end_time: f64,
 }
 
 /// What one replan did.
@@ -132,6 +182,32 @@ pub struct Controller {
     commanded: Vec<f64>,
     /// Why the latest plan was not adopted.
     rejection: Option<Rejection>,
+    /// The obstacles as the controller predicts them.
+    forecast: Forecast,
+    /// Set by a replan: the next advance decides the mode from the forecast.
+    decide: bool,
+    /// The full retreat was predicted safe at the last decision.
+    retreat_was_safe: bool,
+    unavoidable: Vec<Unavoidable>,
+    link_lengths_max: f64,
+    body_length: f64,
+    /// What planning ahead on the predicted obstacles found at the last replan.
+    ahead: Option<Ahead>,
+    /// The time of the latest advance (s).
+    now: f64,
+}
+
+/// A side switch through the body (or no path) that planning ahead foresees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ahead {
+    /// When (s from the replan) the predicted plan switches or fails.
+    at: f64,
+    /// The tip must be back at this arc length by then for the body to move
+    /// onto the predicted plan without a jump (0: fully retracted).
+    tip_at_most: f64,
+    /// Retracting to `tip_at_most` takes about as long as is left: retreat now.
+    urgent: bool,
+    obstacle: Option<usize>,
 }
 
 /// Why a plan was not adopted.
@@ -144,6 +220,8 @@ pub enum Rejection {
     TooClose,
     /// The body would have to jump: the path switched sides through the body.
     Jump,
+    /// Deploying on it would bring the body too close in the forecast.
+    Foreseen,
 }
 
 impl Controller {
@@ -153,6 +231,7 @@ impl Controller {
         start: Vec2,
         start_direction: f64,
         config: ControllerConfig,
+        forecast: Forecast,
     ) -> Self {
         let direction = Vec2::new(start_direction.cos(), start_direction.sin());
         let mapping = FollowTheLeader::new(robot, start, direction);
@@ -174,7 +253,20 @@ impl Controller {
             blend: None,
             commanded: Vec::new(),
             rejection: None,
+            forecast,
+            decide: false,
+            retreat_was_safe: true,
+            unavoidable: Vec::new(),
+            link_lengths_max: robot.max_link_length(),
+            body_length: robot.body_length(),
+            ahead: None,
+            now: 0.0,
         }
+    }
+
+    /// The moments when no command could keep the safety distance.
+    pub fn unavoidable(&self) -> &[Unavoidable] {
+        &self.unavoidable
     }
 
     pub fn planner_name(&self) -> &str {
@@ -245,11 +337,27 @@ impl Controller {
             self.extra_margin += need - clear + 0.002;
         };
         let plan_time_us = started.elapsed().as_secs_f64() * 1e6;
+        self.ahead = match self.config.adoption {
+            Adoption::Checked => self.look_ahead(problem),
+            Adoption::Always => None,
+        };
+        self.keep_the_way_out_open();
         let mut jump = 0.0;
         let mut adopted = false;
+        let mut foreseen = false;
         if let (Some(candidate), Some(path)) = (candidate, path) {
             jump = max_displacement(&candidate.realized, &self.targets.realized);
-            let acceptable = jump <= self.config.jump_limit && clear >= need;
+            let mut acceptable = jump <= self.config.jump_limit && clear >= need;
+            if acceptable
+                && self
+                    .ahead
+                    .as_ref()
+                    .is_some_and(|a| a.urgent && s_tip > a.tip_at_most)
+            {
+                // The plan ahead switches sides through the body: get out of the way first.
+                foreseen = true;
+                acceptable = false;
+            }
             if acceptable || self.config.adoption == Adoption::Always {
                 self.pieces = plan.pieces.clone();
                 self.path = path;
@@ -267,11 +375,13 @@ impl Controller {
             (true, _) => None,
             (false, PlanStatus::Infeasible) => Some(Rejection::Infeasible),
             (false, _) if clear < need => Some(Rejection::TooClose),
+            (false, _) if foreseen => Some(Rejection::Foreseen),
             (false, _) => Some(Rejection::Jump),
         };
         if !adopted {
             self.stale = true;
         }
+        self.decide = true;
         ReplanReport {
             plan,
             plan_time_us,
@@ -316,21 +426,18 @@ impl Controller {
     /// Advance the body by `dt` at time `t` with the obstacles `obstacles`; returns
     /// the joint targets and their velocities (feed first).
     pub fn advance(&mut self, t: f64, dt: f64, obstacles: &[Obstacle]) -> (Vec<f64>, Vec<f64>) {
+        self.now = t;
+        self.forecast.observe(t, obstacles);
         if self.stale {
-            let clear = body_clearance(&self.targets.realized, obstacles, self.link_radius);
-            let hold = self.config.safety_distance + self.config.hold_buffer;
-            let retracted = self.s_tip <= 0.0;
-            let mode = match (self.rejection, self.mode) {
-                _ if retracted => Mode::Holding,
-                // A path exists on the other side: back off until the body can move onto it.
-                (Some(Rejection::Jump), _) => Mode::Retreating,
-                _ if clear < hold => Mode::Retreating,
-                // Retreat until clear with room to spare, then hold.
-                (_, Mode::Retreating) if clear < hold + self.config.hold_buffer => Mode::Retreating,
-                _ => Mode::Holding,
+            let decide = std::mem::take(&mut self.decide);
+            let mode = match self.config.adoption {
+                Adoption::Always => self.reactive_mode(obstacles),
+                Adoption::Checked if decide => self.foreseen_mode(t, obstacles),
+                Adoption::Checked => self.mode,
             };
             self.set_mode(mode, Some(t));
         } else {
+            self.decide = false;
             // A fresh adoption closes any open interval at this time.
             if let Some(last) = self.intervals.last_mut()
                 && last.end.is_none()
@@ -341,13 +448,18 @@ impl Controller {
         match self.mode {
             Mode::Deploying => {
                 // Slow down over the last ARRIVAL metres so the tip arrives without overshoot or lag.
-                let remaining = (self.path.length() - self.s_tip).max(0.0);
+                // Not beyond where the plan ahead needs the tip back.
+                let cap = self
+                    .ahead
+                    .map_or(self.path.length(), |a| a.tip_at_most.max(self.s_tip))
+                    .min(self.path.length());
+                let remaining = (cap - self.s_tip).max(0.0);
                 let speed = self
                     .config
                     .deploy_speed
                     .min(self.config.deploy_speed * (remaining / ARRIVAL).sqrt())
                     .max(0.01);
-                self.s_tip = (self.s_tip + speed * dt).min(self.path.length());
+                self.s_tip = (self.s_tip + speed * dt).min(cap);
             }
             Mode::Holding => {}
             Mode::Retreating => self.s_tip = (self.s_tip - self.config.retreat_speed * dt).max(0.0),
@@ -381,6 +493,311 @@ impl Controller {
         (q, v)
     }
 
+    /// The mode of the paper's protocol (adopt always): hold while the body
+    /// is clear with room, retreat when it is not, or when the path switched
+    /// sides; reacting to the present only.
+    fn reactive_mode(&self, obstacles: &[Obstacle]) -> Mode {
+        let clear = body_clearance(&self.targets.realized, obstacles, self.link_radius);
+        let hold = self.config.safety_distance + self.config.hold_buffer;
+        match (self.rejection, self.mode) {
+            _ if self.s_tip <= 0.0 => Mode::Holding,
+            (Some(Rejection::Jump), _) => Mode::Retreating,
+            _ if clear < hold => Mode::Retreating,
+            (_, Mode::Retreating) if clear < hold + self.config.hold_buffer => Mode::Retreating,
+            _ => Mode::Holding,
+        }
+    }
+
+    /// The mode from the forecast, for a body without an adoptable plan.
+    /// A command is safe when doing it for one replan period and then
+    /// retreating at full speed keeps the safety distance (plus
+    /// [`PREDICT_BUFFER`]) over the horizon (the way out stays open):
+    /// holding is preferred, retreating next; a path on the other side (a
+    /// jump) needs the body retracted, so there retreating comes first. When
+    /// neither is safe, the one with the larger predicted clearance is taken
+    /// and the moment is recorded.
+    fn foreseen_mode(&mut self, t: f64, obstacles: &[Obstacle]) -> Mode {
+        if self.s_tip <= 0.0 {
+            return Mode::Holding;
+        }
+        let wanted = match self.ahead {
+            Some(a) if a.urgent && self.s_tip > a.tip_at_most => Mode::Retreating,
+            _ => self.reactive_mode(obstacles),
+        };
+        if wanted != Mode::Retreating {
+            return wanted;
+        }
+        // Never retreat a link through where an obstacle will be: when the
+        // retreat comes below the safety distance in the forecast and
+        // holding stays farther, hold.
+        let safety = self.config.safety_distance;
+        let path = std::mem::take(&mut self.path);
+        let retreat = self.foresee(&path, self.s_tip, (0.0, 0.0), safety + PREDICT_BUFFER);
+        let mode = if retreat.0 >= safety + PREDICT_BUFFER {
+            Mode::Retreating
+        } else {
+            let retreat = self.foresee(&path, self.s_tip, (0.0, 0.0), f64::NEG_INFINITY);
+            let hold = self.foresee(
+                &path,
+                self.s_tip,
+                (0.0, self.config.replan_period),
+                f64::NEG_INFINITY,
+            );
+            let (best, mode) = if retreat.0 >= hold.0 {
+                (retreat, Mode::Retreating)
+            } else {
+                (hold, Mode::Holding)
+            };
+            self.record_unavoidable(t, best, obstacles);
+            mode
+        };
+        self.retreat_was_safe = retreat.0 >= safety + PREDICT_BUFFER;
+        self.path = path;
+        mode
+    }
+
+    /// With a side switch ahead the body will have to retreat along the path
+    /// it holds: once holding one more replan period and then retreating at
+    /// full speed would come within the safety distance (plus
+    /// [`PREDICT_BUFFER`]) in the forecast, the retreat is urgent.
+    fn keep_the_way_out_open(&mut self) {
+        let Some(ahead) = self.ahead else { return };
+        if ahead.urgent || self.s_tip <= ahead.tip_at_most {
+            return;
+        }
+        let floor = self.config.safety_distance + PREDICT_BUFFER;
+        let path = std::mem::take(&mut self.path);
+        let way_out = self.foresee(&path, self.s_tip, (0.0, self.config.replan_period), floor);
+        self.path = path;
+        if way_out.0 < floor {
+            self.ahead = Some(Ahead {
+                urgent: true,
+                ..ahead
+            });
+        }
+    }
+
+    /// Plan ahead on the predicted obstacles (with a copy of the planner, so
+    /// its memory is left as it is), at the instants of [`LOOK_AHEAD`] up to
+    /// about the time a full retreat takes. The first predicted plan that
+    /// passes an obstacle near the body on the other side than the held path
+    /// does says how far back the tip must be by then: behind that obstacle, by its size, the margin and a
+    /// link. When retracting that far takes as long as is left, it is urgent.
+    fn look_ahead(&mut self, problem: &PlanningProblem) -> Option<Ahead> {
+        if self.s_tip <= 0.0 || self.path.is_empty() || self.forecast.is_empty() {
+            return None;
+        }
+        let retreat = self.config.retreat_speed;
+        // No further than a full retreat takes, nor past the end of the run.
+        let left = self.config.end_time - self.now;
+        let horizon =
+            (self.s_tip.min(self.body_length) / retreat + REACTION + LOOK_FURTHER).min(left);
+        if horizon < LOOK_AHEAD[0] {
+            return None;
+        }
+        let mut fork = self.planner.fork();
+        let held = self.path.points();
+        for &tau in LOOK_AHEAD.iter().filter(|&&tau| tau <= horizon) {
+            let obstacles: Vec<Obstacle> = problem
+                .obstacles
+                .iter()
+                .enumerate()
+                .map(|(i, o)| Obstacle {
+                    name: o.name.clone(),
+                    shape: self
+                        .forecast
+                        .shape_at(i, tau)
+                        .unwrap_or_else(|| o.shape.clone()),
+                })
+                .collect();
+            let predicted = PlanningProblem {
+                obstacles,
+                ..problem.clone()
+            };
+            // Infeasible ahead says little (the quick plan has no fallback): look further.
+            let Some(plan) = fork.plan_ahead(&predicted).filter(|p| p.is_feasible()) else {
+                continue;
+            };
+            let future = ArcLengthPath::from_pieces(&plan.pieces);
+            let mut tip_at_most = f64::INFINITY;
+            let mut who = None;
+            for (i, o) in predicted.obstacles.iter().enumerate() {
+                let (c, r) = o.shape.bounding_circle();
+                let Some(now) = side_of(held, c, self.s_tip) else {
+                    continue;
+                };
+                // Only obstacles the deployed body passes near.
+                if now.distance - r > self.link_lengths_max + 2.0 * plan.margin {
+                    continue;
+                }
+                let switched =
+                    side_of(future.points(), c, f64::INFINITY).is_some_and(|f| f.sign != now.sign);
+                if switched {
+                    let back = (now.arc - r - plan.margin - self.link_lengths_max).max(0.0);
+                    if back < tip_at_most {
+                        tip_at_most = back;
+                        who = Some(i);
+                    }
+                }
+            }
+            if tip_at_most < self.s_tip {
+                let needed = (self.s_tip - tip_at_most) / retreat + REACTION;
+                return Some(Ahead {
+                    at: tau,
+                    tip_at_most,
+                    urgent: needed >= tau,
+                    obstacle: who,
+                });
+            }
+        }
+        None
+    }
+
+    fn record_unavoidable(
+        &mut self,
+        t: f64,
+        (predicted, who): (f64, Option<usize>),
+        obstacles: &[Obstacle],
+    ) {
+        let Some(i) = who else { return };
+        let Some(o) = obstacles.get(i) else { return };
+        if predicted >= self.config.safety_distance {
+            return;
+        }
+        if self
+            .unavoidable
+            .iter()
+            .rev()
+            .take_while(|e| t - e.t < EVENT_GAP)
+            .any(|e| e.obstacle == o.name)
+        {
+            return;
+        }
+        let clearance = body_clearance(
+            &self.targets.realized,
+            std::slice::from_ref(o),
+            self.link_radius,
+        );
+        let retract_speed = self.config.retreat_speed;
+        let time_to_retract = self.s_tip / retract_speed;
+        let closing_speed = self.forecast.speed_bound(i, time_to_retract);
+        let time_to_safety = if closing_speed > 0.0 {
+            ((clearance - self.config.safety_distance) / closing_speed).max(0.0)
+        } else {
+            f64::INFINITY
+        };
+        self.unavoidable.push(Unavoidable {
+            t,
+            obstacle: o.name.clone(),
+            predicted_clearance: predicted,
+            clearance,
+            closing_speed,
+            retract_speed,
+            time_to_safety,
+            time_to_retract,
+            first_observable: self.retreat_was_safe,
+            // Excused only when the danger was not foreseeable before and
+            // retracting could not beat the closing obstacle.
+            unavoidable: self.retreat_was_safe && time_to_safety < time_to_retract,
+        });
+    }
+
+    /// The smallest predicted clearance of the body, and of which obstacle,
+    /// when the tip moves along `path` at `speed` (m/s, negative backwards)
+    /// for `first` seconds from arc length `s0`, then retreats at full speed
+    /// until retracted and a little beyond. Stops as soon as it is below
+    /// `floor` (the value is then the first below it, not the minimum).
+    /// Obstacles that cannot come near the part of the path the
+    /// body can occupy within the horizon are left out.
+    fn foresee(
+        &self,
+        path: &ArcLengthPath,
+        s0: f64,
+        (speed, first): (f64, f64),
+        floor: f64,
+    ) -> (f64, Option<usize>) {
+        let retreat = self.config.retreat_speed;
+        let s_first = (s0 + speed * first).clamp(0.0, path.length());
+        // The body retracts at most its own length (work stays bounded on any path).
+        let horizon =
+            (first + s_first.min(self.body_length) / retreat + HORIZON_EXTRA).min(MAX_HORIZON);
+        let reach = s0.max(s_first);
+        let relevant = self.relevant_obstacles(path, reach, horizon, floor);
+        if relevant.is_empty() {
+            return (f64::INFINITY, None);
+        }
+        let steps = (horizon / PREDICT_STEP).ceil() as usize;
+        let mut worst = (f64::INFINITY, None);
+        let mut nodes: Vec<Vec2> = Vec::new();
+        let mut placed_at = f64::NAN;
+        for k in 0..=steps {
+            let tau = k as f64 * PREDICT_STEP;
+            let s = if tau <= first {
+                s0 + speed * tau
+            } else {
+                s_first - retreat * (tau - first)
+            }
+            .clamp(0.0, path.length());
+            // A body at rest is placed once.
+            if s != placed_at {
+                nodes = self.mapping.targets(path, s).realized;
+                placed_at = s;
+            }
+            for &i in &relevant {
+                let Some(shape) = self.forecast.shape_at(i, tau) else {
+                    continue;
+                };
+                let d = chain_clearance(&nodes, &shape, self.link_radius);
+                if d < worst.0 {
+                    worst = (d, Some(i));
+                }
+            }
+            if worst.0 < floor {
+                break;
+            }
+        }
+        worst
+    }
+
+    /// Obstacles that may come within `floor` of the body over `horizon`:
+    /// the body lies along the path up to arc length `reach` (links are
+    /// chords, at most a link length from it) or on the feed ray behind
+    /// x_start, and the obstacle moves at most its speed bound.
+    fn relevant_obstacles(
+        &self,
+        path: &ArcLengthPath,
+        reach: f64,
+        horizon: f64,
+        floor: f64,
+    ) -> Vec<usize> {
+        let pts = path.points();
+        // A true minimum (floor -inf) still needs the obstacles near the safety distance.
+        let slack =
+            self.link_radius + self.link_lengths_max + floor.max(self.config.safety_distance);
+        (0..self.forecast.len())
+            .filter(|&i| {
+                let Some(shape) = self.forecast.shape_at(i, 0.0) else {
+                    return false;
+                };
+                let (c, r) = shape.bounding_circle();
+                let travel = self.forecast.speed_bound(i, horizon) * horizon;
+                let mut near = f64::INFINITY;
+                let mut s = 0.0;
+                for w in pts.windows(2) {
+                    near = near.min(point_segment_distance(c, w[0], w[1]));
+                    s += (w[1] - w[0]).norm();
+                    if s > reach {
+                        break;
+                    }
+                }
+                if let Some(first) = pts.first() {
+                    near = near.min((c - first).norm());
+                }
+                near - r - travel < slack
+            })
+            .collect()
+    }
+
     /// Close open intervals at the end of the run.
     pub fn finish(&mut self, t: f64) {
         if let Some(last) = self.intervals.last_mut()
@@ -397,6 +814,57 @@ fn max_displacement(a: &[Vec2], b: &[Vec2]) -> f64 {
         .zip(b)
         .map(|(p, q)| (p - q).norm())
         .fold(0.0, f64::max)
+}
+
+/// Where a point lies relative to a path (a polyline), up to arc length `reach`.
+#[derive(Debug, Clone, Copy)]
+struct SideOf {
+    /// +1 left of the path's direction, -1 right.
+    sign: f64,
+    /// Arc length of the nearest path point.
+    arc: f64,
+    distance: f64,
+}
+
+fn side_of(points: &[Vec2], c: Vec2, reach: f64) -> Option<SideOf> {
+    let mut best: Option<SideOf> = None;
+    let mut arc = 0.0;
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let d = b - a;
+        let len = d.norm();
+        if len > 0.0 {
+            let f = ((c - a).dot(&d) / (len * len)).clamp(0.0, 1.0);
+            let q = a + d * f;
+            let distance = (c - q).norm();
+            if best.is_none_or(|b| distance < b.distance) {
+                let cross = crate::geometry::cross(d, c - a);
+                best = Some(SideOf {
+                    sign: if cross >= 0.0 { 1.0 } else { -1.0 },
+                    arc: arc + f * len,
+                    distance,
+                });
+            }
+        }
+        arc += len;
+        if arc > reach {
+            break;
+        }
+    }
+    best
+}
+
+/// Surface clearance of a node chain (capsules of `radius`) to one shape.
+fn chain_clearance(nodes: &[Vec2], shape: &WorldShape, radius: f64) -> f64 {
+    let (center, reach) = shape.bounding_circle();
+    let mut best = f64::INFINITY;
+    for w in nodes.windows(2) {
+        if point_segment_distance(center, w[0], w[1]) - reach - radius >= best {
+            continue;
+        }
+        best = best.min(segment_shape_distance(w[0], w[1], shape) - radius);
+    }
+    best
 }
 
 /// Surface clearance of the body (links as capsules of `radius` on the node chain) to the obstacles.

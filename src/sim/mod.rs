@@ -4,6 +4,7 @@
 //! [`crate::planner::PathPlanner`].
 
 pub mod controller;
+pub mod forecast;
 pub mod measure;
 pub mod prism;
 pub mod run;

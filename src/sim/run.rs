@@ -9,7 +9,10 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::controller::{Adoption, Controller, ControllerConfig, Interval, Mode, ReplanReport};
+use super::controller::{
+    Adoption, Controller, ControllerConfig, Interval, Mode, ReplanReport, Unavoidable,
+};
+use super::forecast::{Forecast, Prediction};
 use super::measure::{Measurement, measure};
 use super::world::{SimError, SimWorld};
 use crate::planner::{BaselineParams, PathPlanner, PlanStatus, PlannerKind};
@@ -38,6 +41,8 @@ pub struct RunOptions {
     pub baseline: BaselineParams,
     /// When the controller takes a new plan.
     pub adoption: Adoption,
+    /// How the controller predicts the obstacles.
+    pub prediction: Prediction,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -103,6 +108,7 @@ pub struct RunSummary {
     pub robot: String,
     pub planner: String,
     pub adoption: Adoption,
+    pub prediction: Prediction,
     pub duration: f64,
     pub dt: f64,
     pub replan_period: f64,
@@ -144,6 +150,8 @@ pub struct RunSummary {
     /// limit, which happens when a kinematic obstacle crushes the body): the
     /// run stops there.
     pub diverged_at: Option<f64>,
+    /// Moments when no command could keep the safety distance in the forecast.
+    pub unavoidable: Vec<Unavoidable>,
     pub wall_seconds: f64,
     pub sim_seconds_per_wall_second: f64,
 }
@@ -167,6 +175,19 @@ impl RunSummary {
         }
         if self.contact_steps > 0 {
             out.push(format!("contacts in {} steps", self.contact_steps));
+        }
+        for e in &self.unavoidable {
+            out.push(format!(
+                "no safe command at t = {:.2} s ({}): `{}` closes in at {:.0} mm/s with {:.1} mm left over the safety distance ({:.2} s), retracting takes {:.2} s at {:.0} mm/s",
+                e.t,
+                if e.unavoidable { "unavoidable" } else { "avoidable: the approach was observable before" },
+                e.obstacle,
+                e.closing_speed * 1e3,
+                (e.clearance - self.safety_distance) * 1e3,
+                e.time_to_safety,
+                e.time_to_retract,
+                e.retract_speed * 1e3
+            ));
         }
         if self.infeasible_ticks > 0 {
             out.push(format!(
@@ -234,7 +255,7 @@ pub fn run(
         &urdf,
         planner,
         margin,
-        options.adoption,
+        (options.adoption, options.prediction),
         observers,
     )
 }
@@ -246,19 +267,23 @@ pub fn run_with(
     urdf: &Path,
     planner: Box<dyn PathPlanner>,
     margin: f64,
-    adoption: Adoption,
+    (adoption, prediction): (Adoption, Prediction),
     observers: &mut [&mut dyn Observer],
 ) -> Result<RunSummary, RunError> {
     let started = Instant::now();
     let duration = scene.duration;
     let mut world = SimWorld::new(scene, robot, urdf)?;
+    let every = (scene.replan_period / scene.dt).round().max(1.0) as usize;
     let config = ControllerConfig {
         deploy_speed: scene.task.deploy_speed,
-        retreat_speed: 3.0 * scene.task.deploy_speed,
+        // Three times the deploy speed, within the feed's velocity limit.
+        retreat_speed: (3.0 * scene.task.deploy_speed).min(robot.feed.velocity),
         safety_distance: scene.task.safety_distance,
         hold_buffer: 0.02,
         jump_limit: 0.03,
         adoption,
+        replan_period: every as f64 * scene.dt,
+        end_time: duration,
     };
     let mut controller = Controller::new(
         planner,
@@ -266,18 +291,19 @@ pub fn run_with(
         scene.task.start,
         scene.task.start_direction,
         config,
+        Forecast::new(prediction, scene),
     );
     let planner_name = controller.planner_name().to_string();
 
     let shapes: Vec<_> = scene.obstacles.iter().map(|o| o.shape.clone()).collect();
     let steps = (duration / scene.dt).round() as usize;
-    let every = (scene.replan_period / scene.dt).round().max(1.0) as usize;
     let nodes = robot.key_node_count();
     let mut s = RunSummary {
         scene: scene.name.clone(),
         robot: robot.name.clone(),
         planner: planner_name,
         adoption,
+        prediction,
         duration,
         dt: scene.dt,
         replan_period: every as f64 * scene.dt,
@@ -307,6 +333,7 @@ pub fn run_with(
         largest_deflection: 0.0,
         clamped_steps: 0,
         diverged_at: None,
+        unavoidable: vec![],
         wall_seconds: 0.0,
         sim_seconds_per_wall_second: 0.0,
     };
@@ -420,6 +447,7 @@ pub fn run_with(
     }
     controller.finish(duration);
     s.intervals = controller.intervals().to_vec();
+    s.unavoidable = controller.unavoidable().to_vec();
     s.holds = s
         .intervals
         .iter()

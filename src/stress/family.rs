@@ -291,17 +291,13 @@ fn draw_shape(family: Family, rng: &mut StdRng) -> (String, Shape) {
             )
         }
         _ => {
-            // Random radii at sorted random angles: a simple (star-shaped) polygon.
+            // Random radii at jittered, evenly spread angles (every gap under
+            // π and over a tenth of the spacing): a simple, star-shaped polygon.
             let n = rng.gen_range(5..=10);
-            let mut angles: Vec<f64> = (0..n)
-                .map(|_| rng.gen_range(0.0..std::f64::consts::TAU))
+            let spacing = std::f64::consts::TAU / n as f64;
+            let angles: Vec<f64> = (0..n)
+                .map(|i| spacing * (i as f64 + rng.gen_range(0.0..0.8)))
                 .collect();
-            angles.sort_by(f64::total_cmp);
-            angles.dedup_by(|a, b| (*a - *b).abs() < 0.05);
-            while angles.len() < 3 {
-                let a = angles.last().copied().unwrap_or(0.0) + 2.0;
-                angles.push(a);
-            }
             let radius = 150.0 * scale;
             let vertices: Vec<Vec2> = angles
                 .iter()

@@ -207,6 +207,10 @@ impl PathPlanner for SamplingPlanner {
         };
         finish(problem, margin, found)
     }
+
+    fn fork(&self) -> Box<dyn PathPlanner> {
+        Box::new(self.clone())
+    }
 }
 
 impl SamplingPlanner {

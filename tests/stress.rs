@@ -1,0 +1,98 @@
+//! `gtvp stress` in the test suite: a seeded run of 100 random scenes over
+//! every family, and the regression scenes it found.
+//!
+//! Completeness is asserted outright (GTVP, construction or guided, finds a
+//! valid path at every instant where RRT* with two seeds does, and no path
+//! violates its certificate under the independent dense check). Safety of
+//! the runs is asserted against the figures measured when the predictive
+//! controller landed (a ratchet: they may only improve), since the
+//! controller does not yet keep the safety distance in every scene.
+
+use std::path::PathBuf;
+
+use gtvp::planner::validity::check_path;
+use gtvp::robot::SnakeModel;
+use gtvp::scene::Scene;
+use gtvp::stress::dense::dense_clearance;
+use gtvp::stress::{StressOptions, Totals, default_robot, stress};
+
+fn options(count: usize, duration: f64) -> StressOptions {
+    StressOptions {
+        count,
+        seed: 1,
+        family: None,
+        duration,
+        jobs: 0,
+        instants: 5,
+        out: PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("stress"),
+        robot: default_robot(),
+    }
+}
+
+#[test]
+fn a_seeded_stress_of_100_scenes_is_complete_and_certified() {
+    let outcomes = stress(&options(100, 30.0), &|_| {}).expect("stress runs");
+    assert_eq!(outcomes.len(), 100);
+    for o in &outcomes {
+        assert!(
+            !o.failures.iter().any(|f| f.contains("does not load")),
+            "{}: {:?}",
+            o.name,
+            o.failures
+        );
+        assert_eq!(o.instants.len(), 5, "{}", o.name);
+    }
+    let t = Totals::of(outcomes.iter());
+    eprintln!("{}", gtvp::stress::table(&outcomes));
+    assert_eq!(t.silent_violations, 0);
+    assert!(t.reference_found >= 450, "{t:?}");
+    assert_eq!(t.gtvp_found, t.reference_found, "{t:?}");
+    // Every family is drawn, and the blocked family has instants without a path.
+    assert_eq!(t.instants, 500);
+    assert!(t.reference_found < t.instants, "{t:?}");
+    // The ratchet on the runs (seed 1, 30 s): measured 23 failing scenes of
+    // 100 (9 with contacts, 2 diverged) when the predictive controller landed.
+    assert!(t.contact_scenes <= 10, "{t:?}");
+    assert!(t.below_safety_scenes <= 25, "{t:?}");
+    assert!(t.diverged_scenes <= 2, "{t:?}");
+}
+
+#[test]
+fn the_same_seed_generates_the_same_scenes() {
+    use gtvp::stress::{Family, generate};
+    for family in Family::ALL {
+        let a = generate(family, 7, 3, 60.0, "robot.urdf");
+        let b = generate(family, 7, 3, 60.0, "robot.urdf");
+        let c = generate(family, 8, 3, 60.0, "robot.urdf");
+        assert_eq!(a.text, b.text);
+        assert_ne!(a.text, c.text);
+    }
+}
+
+/// Regression: found by `gtvp stress --seed 1`; GTVP refused where RRT*
+/// found a passage only a little wider than the margin.
+fn guided_fallback_finds_the_narrow_passage(scene: &str, t: f64) {
+    let scene = Scene::load(scene).expect("scene");
+    let robot = SnakeModel::load(&scene.robot_urdf).expect("robot");
+    let params = scene.planner_params_for(&robot);
+    let margin = params.margin;
+    let problem = scene.problem_at(t);
+    let mut planner = gtvp::planner::GtvpPlanner::new(params).expect("params");
+    let plan = planner.plan(&problem);
+    assert!(plan.is_feasible(), "{:?}", plan.infeasible);
+    let check = check_path(&plan.pieces, &problem, margin);
+    assert!(check.is_valid(), "{:?}", check.fault());
+    let dense = dense_clearance(&plan.pieces, &problem.obstacles, 0.0005);
+    assert!(dense >= margin, "dense {dense} margin {margin}");
+    assert!(plan.metrics.certified_clearance <= dense + 1e-9);
+}
+
+#[test]
+fn guided_fallback_finds_the_narrow_passage_between_stars() {
+    guided_fallback_finds_the_narrow_passage("narrow_passage_stars", 32.27);
+}
+
+#[test]
+fn guided_fallback_finds_the_narrow_passage_between_stars_2() {
+    guided_fallback_finds_the_narrow_passage("narrow_passage_stars_2", 4.81);
+}
