@@ -295,12 +295,17 @@ fn run(cli: Cli) -> Result<ExitCode> {
             stress(&options, quiet)
         }
         Command::Scenes => {
+            use std::io::Write as _;
+            let mut out = std::io::stdout().lock();
             for (name, path) in scene::list() {
                 let line = match Scene::load(&path.display().to_string()) {
-                    Ok(s) => format!("{:<16} {}", name, s.description),
-                    Err(e) => format!("{name:<16} (does not load: {e})"),
+                    Ok(s) => format!("{:<22} {}", name, s.description),
+                    Err(e) => format!("{name:<22} (does not load: {e})"),
                 };
-                println!("{line}");
+                // A closed pipe (`gtvp scenes | head`) ends the listing, not the process with a panic.
+                if writeln!(out, "{line}").is_err() {
+                    break;
+                }
             }
             Ok(ExitCode::SUCCESS)
         }
