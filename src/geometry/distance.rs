@@ -120,6 +120,26 @@ pub fn segment_shape_distance(a: Vec2, b: Vec2, shape: &WorldShape) -> f64 {
     }
 }
 
+/// Exact distance between two shapes (0 when they overlap or one contains
+/// the other).
+pub fn shape_distance(a: &WorldShape, b: &WorldShape) -> f64 {
+    match (a, b) {
+        (WorldShape::Circle { center, radius }, other)
+        | (other, WorldShape::Circle { center, radius }) => {
+            (point_shape_distance(*center, other) - radius).max(0.0)
+        }
+        (WorldShape::Polygon { vertices: va, .. }, WorldShape::Polygon { vertices: vb, .. }) => {
+            if va.is_empty() || vb.is_empty() || b.contains(va[0]) || a.contains(vb[0]) {
+                return 0.0;
+            }
+            let m = va.len();
+            (0..m)
+                .map(|k| segment_shape_distance(va[k], va[(k + 1) % m], b))
+                .fold(f64::INFINITY, f64::min)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

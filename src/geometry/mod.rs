@@ -17,6 +17,7 @@ pub mod shape;
 
 pub use distance::{
     point_segment_distance, point_shape_distance, segment_segment_distance, segment_shape_distance,
+    shape_distance,
 };
 pub use line::LineFrame;
 pub use shape::{Pose2, Shape, ShapeClass, WorldShape};

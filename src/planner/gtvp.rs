@@ -47,7 +47,7 @@ use super::outcome::{
 use super::problem::{PlannerParams, PlanningProblem, Side};
 use super::validity::{Checker, problem_fault};
 use crate::geometry::distance::point_segment_distance_squared;
-use crate::geometry::{LineFrame, Vec2, WorldShape};
+use crate::geometry::{LineFrame, Vec2, WorldShape, shape_distance};
 
 /// Samples per piece for length and curvature.
 const METRIC_SAMPLES: usize = 9;
@@ -861,26 +861,6 @@ fn group_names(units: &[Unit], problem: &PlanningProblem) -> Vec<Vec<String>> {
                 .collect()
         })
         .collect()
-}
-
-/// Exact distance between two shapes (0 when they overlap).
-fn shape_distance(a: &WorldShape, b: &WorldShape) -> f64 {
-    use crate::geometry::{point_shape_distance, segment_shape_distance};
-    match (a, b) {
-        (WorldShape::Circle { center, radius }, other)
-        | (other, WorldShape::Circle { center, radius }) => {
-            (point_shape_distance(*center, other) - radius).max(0.0)
-        }
-        (WorldShape::Polygon { vertices, .. }, other) => {
-            let m = vertices.len();
-            if other.contains(vertices[0]) {
-                return 0.0;
-            }
-            (0..m)
-                .map(|k| segment_shape_distance(vertices[k], vertices[(k + 1) % m], other))
-                .fold(f64::INFINITY, f64::min)
-        }
-    }
 }
 
 /// Arc length of the pieces, from their samples' chords.

@@ -200,14 +200,11 @@ pub struct Controller {
 /// A side switch through the body (or no path) that planning ahead foresees.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Ahead {
-    /// When (s from the replan) the predicted plan switches or fails.
-    at: f64,
     /// The tip must be back at this arc length by then for the body to move
     /// onto the predicted plan without a jump (0: fully retracted).
     tip_at_most: f64,
     /// Retracting to `tip_at_most` takes about as long as is left: retreat now.
     urgent: bool,
-    obstacle: Option<usize>,
 }
 
 /// Why a plan was not adopted.
@@ -620,8 +617,7 @@ impl Controller {
             };
             let future = ArcLengthPath::from_pieces(&plan.pieces);
             let mut tip_at_most = f64::INFINITY;
-            let mut who = None;
-            for (i, o) in predicted.obstacles.iter().enumerate() {
+            for o in &predicted.obstacles {
                 let (c, r) = o.shape.bounding_circle();
                 let Some(now) = side_of(held, c, self.s_tip) else {
                     continue;
@@ -634,19 +630,14 @@ impl Controller {
                     side_of(future.points(), c, f64::INFINITY).is_some_and(|f| f.sign != now.sign);
                 if switched {
                     let back = (now.arc - r - plan.margin - self.link_lengths_max).max(0.0);
-                    if back < tip_at_most {
-                        tip_at_most = back;
-                        who = Some(i);
-                    }
+                    tip_at_most = tip_at_most.min(back);
                 }
             }
             if tip_at_most < self.s_tip {
                 let needed = (self.s_tip - tip_at_most) / retreat + REACTION;
                 return Some(Ahead {
-                    at: tau,
                     tip_at_most,
                     urgent: needed >= tau,
-                    obstacle: who,
                 });
             }
         }
@@ -747,7 +738,7 @@ impl Controller {
                 let Some(shape) = self.forecast.shape_at(i, tau) else {
                     continue;
                 };
-                let d = chain_clearance(&nodes, &shape, self.link_radius);
+                let d = chain_clearance(&nodes, &shape, self.link_radius, f64::INFINITY);
                 if d < worst.0 {
                     worst = (d, Some(i));
                 }
@@ -855,10 +846,13 @@ fn side_of(points: &[Vec2], c: Vec2, reach: f64) -> Option<SideOf> {
 }
 
 /// Surface clearance of a node chain (capsules of `radius`) to one shape.
-fn chain_clearance(nodes: &[Vec2], shape: &WorldShape, radius: f64) -> f64 {
+/// `below` bounds the result from above: links whose bounding-circle bound
+/// cannot beat it are not measured exactly.
+fn chain_clearance(nodes: &[Vec2], shape: &WorldShape, radius: f64, below: f64) -> f64 {
     let (center, reach) = shape.bounding_circle();
-    let mut best = f64::INFINITY;
+    let mut best = below;
     for w in nodes.windows(2) {
+        // The bounding circle bounds the distance from below; only a nearer chance needs the exact distance.
         if point_segment_distance(center, w[0], w[1]) - reach - radius >= best {
             continue;
         }
@@ -869,16 +863,7 @@ fn chain_clearance(nodes: &[Vec2], shape: &WorldShape, radius: f64) -> f64 {
 
 /// Surface clearance of the body (links as capsules of `radius` on the node chain) to the obstacles.
 pub fn body_clearance(nodes: &[Vec2], obstacles: &[Obstacle], radius: f64) -> f64 {
-    let mut best = f64::INFINITY;
-    for o in obstacles {
-        let (center, reach) = o.shape.bounding_circle();
-        for w in nodes.windows(2) {
-            // The bounding circle bounds the distance from below; only a nearer chance needs the exact distance.
-            if point_segment_distance(center, w[0], w[1]) - reach - radius >= best {
-                continue;
-            }
-            best = best.min(segment_shape_distance(w[0], w[1], &o.shape) - radius);
-        }
-    }
-    best
+    obstacles.iter().fold(f64::INFINITY, |best, o| {
+        chain_clearance(nodes, &o.shape, radius, best)
+    })
 }
