@@ -10,18 +10,15 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gtvp::planner::{BaselineParams, PlannerKind};
-use gtvp::robot::SnakeModel;
-use gtvp::scene::Scene;
+use gtvp::scene::Setup;
 
 fn planners(c: &mut Criterion) {
-    let scene = Scene::load("five_obstacles").expect("the reference scene loads");
-    let robot = SnakeModel::load(&scene.robot_urdf).expect("the default robot loads");
-    let params = scene.planner_params_for(&robot);
-    let problem = scene.problem_at(100.0);
+    let setup = Setup::load("five_obstacles", None).expect("the reference scene loads");
+    let problem = setup.scene.problem_at(100.0);
     let mut group = c.benchmark_group("plan_five_obstacles_t100");
     for kind in PlannerKind::ALL {
-        let mut planner = kind
-            .build(&params, &BaselineParams::default(), 1)
+        let mut planner = setup
+            .planner(kind, &BaselineParams::default(), 1)
             .expect("valid parameters");
         if kind == PlannerKind::RrtStar {
             group.sample_size(20);
@@ -30,8 +27,8 @@ fn planners(c: &mut Criterion) {
             b.iter(|| {
                 if kind == PlannerKind::Gtvp {
                     // Cold, as in Figure 14's independent runs.
-                    planner = kind
-                        .build(&params, &BaselineParams::default(), 1)
+                    planner = setup
+                        .planner(kind, &BaselineParams::default(), 1)
                         .expect("valid parameters");
                 }
                 black_box(planner.plan(black_box(&problem), 0.0))

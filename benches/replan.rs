@@ -11,15 +11,13 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{BatchSize, Criterion, criterion_group};
-use gtvp::planner::GtvpPlanner;
-use gtvp::robot::SnakeModel;
-use gtvp::scene::Scene;
+use gtvp::planner::{GtvpPlanner, PathPlanner};
+use gtvp::scene::{Scene, Setup};
 
 fn setup() -> (Scene, GtvpPlanner) {
-    let scene = Scene::load("five_obstacles").expect("the reference scene loads");
-    let robot = SnakeModel::load(&scene.robot_urdf).expect("the default robot loads");
-    let params = scene.planner_params_for(&robot);
-    (scene, GtvpPlanner::new(params).expect("valid parameters"))
+    let setup = Setup::load("five_obstacles", None).expect("the reference scene loads");
+    let planner = setup.gtvp().expect("valid parameters");
+    (setup.scene, planner)
 }
 
 fn replan(c: &mut Criterion) {
@@ -28,11 +26,11 @@ fn replan(c: &mut Criterion) {
     for t in [83.0, 86.0, 90.0, 94.0, 97.0, 100.0] {
         let problem = scene.problem_at(t);
         let mut warm = base.clone();
-        warm.plan(&scene.problem_at(t - 0.1));
+        warm.plan(&scene.problem_at(t - 0.1), 0.0);
         group.bench_function(format!("t={t}"), |b| {
             b.iter_batched_ref(
                 || warm.clone(),
-                |p| black_box(p.plan(black_box(&problem))),
+                |p| black_box(p.plan(black_box(&problem), 0.0)),
                 BatchSize::SmallInput,
             )
         });
@@ -47,10 +45,10 @@ fn window_percentiles() {
     let mut times = Vec::with_capacity(ticks.len() * 20);
     for _ in 0..20 {
         let mut planner = base.clone();
-        planner.plan(&scene.problem_at(82.9));
+        planner.plan(&scene.problem_at(82.9), 0.0);
         for p in &problems {
             let start = Instant::now();
-            black_box(planner.plan(black_box(p)));
+            black_box(planner.plan(black_box(p), 0.0));
             times.push(start.elapsed().as_secs_f64() * 1e6);
         }
     }

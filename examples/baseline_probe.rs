@@ -9,15 +9,14 @@
 use std::time::Instant;
 
 use gtvp::planner::{BaselineParams, PlannerKind};
-use gtvp::robot::SnakeModel;
-use gtvp::scene::Scene;
+use gtvp::scene::Setup;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let scene = Scene::load(args.get(1).map_or("five_obstacles", |s| s.as_str()))?;
+    let setup = Setup::load(args.get(1).map_or("five_obstacles", |s| s.as_str()), None)?;
+    let scene = &setup.scene;
     let t: f64 = args.get(2).map_or(Ok(100.0), |s| s.parse())?;
-    let robot = SnakeModel::load(&scene.robot_urdf)?;
-    let mut params = scene.planner_params_for(&robot);
+    let mut params = setup.params.clone();
     if let Some(m) = args.get(3) {
         params.margin = m.parse::<f64>()? / 1e3;
     }

@@ -4,20 +4,19 @@
 //! GTVP missed a path.
 //!
 //! `cargo run --example completeness -- five_obstacles_200 2`
-use gtvp::robot::SnakeModel;
-use gtvp::scene::Scene;
+use gtvp::scene::Setup;
 use gtvp::stress::check_instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let name = args.next().unwrap_or_else(|| "five_obstacles_200".into());
     let step: f64 = args.next().map_or(Ok(2.0), |s| s.parse())?;
-    let scene = Scene::load(&name)?;
-    let robot = SnakeModel::load(&scene.robot_urdf)?;
+    let setup = Setup::load(&name, None)?;
+    let scene = &setup.scene;
     let (mut instants, mut reference, mut found, mut guided, mut silent) = (0, 0, 0, 0, 0);
     let mut t = 0.0;
     while t <= scene.duration + 1e-9 {
-        let i = check_instant(&scene, &robot, t)?;
+        let i = check_instant(&setup, t)?;
         instants += 1;
         reference += usize::from(i.reference_found);
         found += usize::from(i.reference_found && i.gtvp_valid);

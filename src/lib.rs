@@ -5,16 +5,14 @@
 //! Plan the reference scene at one instant:
 //!
 //! ```
-//! use gtvp::planner::{GtvpPlanner, PlanStatus};
-//! use gtvp::robot::SnakeModel;
-//! use gtvp::scene::Scene;
+//! use gtvp::planner::{PathPlanner, PlanStatus, PlannerKind};
+//! use gtvp::scene::Setup;
 //!
-//! let scene = Scene::load("five_obstacles")?;
-//! let robot = SnakeModel::load(&scene.robot_urdf)?;
-//! let params = scene.planner_params_for(&robot);
-//! let mut planner = GtvpPlanner::new(params)?;
+//! // The scene, its robot (URDF) and the planner parameters the robot implies.
+//! let setup = Setup::load("five_obstacles", None)?;
+//! let mut planner = setup.planner(PlannerKind::Gtvp, &Default::default(), 0)?;
 //!
-//! let plan = planner.plan(&scene.problem_at(100.0));
+//! let plan = planner.plan(&setup.scene.problem_at(100.0), 0.0);
 //! assert_ne!(plan.status, PlanStatus::Infeasible);
 //! // A rigorous lower bound of the whole curve's clearance, at least the margin.
 //! assert!(plan.metrics.certified_clearance >= plan.margin);
@@ -24,6 +22,7 @@
 pub mod compare;
 pub mod export;
 pub mod geometry;
+pub mod named;
 pub mod planner;
 pub mod record;
 pub mod robot;

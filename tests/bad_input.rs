@@ -298,7 +298,7 @@ fn an_unknown_planner_or_adoption_names_the_choices_and_exits_with_1() {
         ),
         (
             vec!["scene", "five_obstacles", "--adopt", "sometimes"],
-            "use checked or always",
+            "unknown adoption `sometimes`: use one of checked, always",
         ),
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_gtvp"))

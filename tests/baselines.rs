@@ -10,8 +10,7 @@ use gtvp::planner::validity::check_path;
 use gtvp::planner::{
     BaselineParams, Bezier, PathPlanner, PlanStatus, PlannerKind, PlanningProblem,
 };
-use gtvp::robot::SnakeModel;
-use gtvp::scene::Scene;
+use gtvp::scene::{Scene, Setup};
 
 const BASELINES: [PlannerKind; 3] = [
     PlannerKind::Rrt,
@@ -20,9 +19,9 @@ const BASELINES: [PlannerKind; 3] = [
 ];
 
 fn planner(scene: &Scene, kind: PlannerKind, seed: u64) -> Box<dyn PathPlanner> {
-    let robot = SnakeModel::load(&scene.robot_urdf).unwrap_or_else(|e| panic!("{e}"));
-    let params = scene.planner_params_for(&robot);
-    kind.build(&params, &BaselineParams::default(), seed)
+    Setup::new(scene.clone(), None)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .planner(kind, &BaselineParams::default(), seed)
         .expect("valid parameters")
 }
 

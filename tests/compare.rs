@@ -4,9 +4,9 @@
 
 use std::process::Command;
 
-use gtvp::compare::{CompareOptions, FILES, compare};
+use gtvp::compare::{CompareOptions, FILES, compare, file};
 use gtvp::planner::{BaselineParams, PlannerKind};
-use gtvp::scene::Scene;
+use gtvp::scene::Setup;
 use serde_json::Value;
 
 fn options(out: &std::path::Path, seed: u64) -> CompareOptions {
@@ -15,7 +15,6 @@ fn options(out: &std::path::Path, seed: u64) -> CompareOptions {
         runs: 5,
         seed,
         out: out.to_path_buf(),
-        robot: None,
         baseline: BaselineParams {
             star_samples: 400,
             ..BaselineParams::default()
@@ -39,18 +38,40 @@ fn untimed(v: &Value) -> Value {
 
 #[test]
 fn compare_writes_every_file_and_repeats_with_the_same_seed() {
-    let scene = Scene::load("circle").unwrap_or_else(|e| panic!("{e}"));
+    let setup = Setup::load("circle", None).unwrap_or_else(|e| panic!("{e}"));
     let dir = std::env::temp_dir().join(format!("gtvp-compare-{}", std::process::id()));
     let (a, b) = (dir.join("a"), dir.join("b"));
-    let ra = compare(&scene, &options(&a, 4), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
-    compare(&scene, &options(&b, 4), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let ra = compare(&setup, &options(&a, 4), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    compare(&setup, &options(&b, 4), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     for f in FILES {
         let text = std::fs::read_to_string(a.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
-        assert!(text.len() > 200, "{f} is nearly empty");
         if f.ends_with(".svg") {
             // A person can read it: a title and labelled axes.
             assert!(text.contains("<svg") && text.contains("<text"), "{f}");
         }
+    }
+    // Each table has a row per measure and a column per method.
+    for f in [file::TABLE1, file::TABLE2] {
+        let text = std::fs::read_to_string(a.join(f)).unwrap_or_default();
+        assert!(
+            text.lines().filter(|l| l.starts_with('|')).count() >= 6,
+            "{f}: {text}"
+        );
+    }
+    let table1 = std::fs::read_to_string(a.join(file::TABLE1)).unwrap_or_default();
+    for kind in PlannerKind::ALL {
+        assert!(
+            table1.contains(&format!(" {} |", kind.label())),
+            "table1 names {}",
+            kind.label()
+        );
+    }
+    let table2 = std::fs::read_to_string(a.join(file::TABLE2)).unwrap_or_default();
+    for order in [3, 5, 7, 9] {
+        assert!(
+            table2.contains(&format!("| {order} |")),
+            "table2 has order {order}: {table2}"
+        );
     }
     let fig14 = std::fs::read_to_string(a.join("fig14_plan_time.svg")).unwrap_or_default();
     assert!(fig14.contains("plan time (µs, log scale)") && fig14.contains("RRT-Connect"));
@@ -92,7 +113,7 @@ fn compare_writes_every_file_and_repeats_with_the_same_seed() {
     assert_eq!(gtvp.sim.summary.contact_steps, 0);
     assert!(gtvp.sim.summary.min_clearance.value * 1e3 >= ra.safety_distance_mm);
     assert_eq!(gtvp.sim_always.summary.contact_steps, 0);
-    assert_eq!(ra.fig9.nodes.len(), 19);
+    assert_eq!(ra.fig9.nodes.len(), setup.robot.key_node_count());
     assert_eq!(ra.fig9.t.len(), ra.fig9.nodes[0].len());
     assert!(ra.fig9.t.len() >= 599);
     let orders: Vec<usize> = ra.orders.iter().map(|o| o.order).collect();

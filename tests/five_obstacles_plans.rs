@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 use common::{assert_certified_and_checked, end_tangents, samples, scene_and_planner};
 use gtvp::geometry::{Vec2, cross};
-use gtvp::planner::{PlanStatus, Side};
+use gtvp::planner::{PathPlanner, PlanStatus, Side};
 
 fn signed_curvature(d1: Vec2, d2: Vec2) -> f64 {
     cross(d1, d2) / d1.norm().powi(3)
@@ -40,8 +40,8 @@ fn seg_dist(p: Vec2, a: Vec2, b: Vec2) -> f64 {
 fn thousand_and_one_plans_are_certified_g2_short_and_steady() {
     let (scene, mut planner) = scene_and_planner("five_obstacles");
     let margin = planner.params().margin;
-    // Robot radius 20 mm + safety 15 mm + the chord allowance of the default snake.
-    assert!(margin >= 0.035, "margin {margin}");
+    // README: safety 15 mm + link radius 20 mm + the default snake's chord allowance 32.1 mm.
+    assert!((margin - 0.0671).abs() < 0.00005, "margin {margin}");
 
     let mut sides: HashMap<String, Side> = HashMap::new();
     let mut switches = 0;
@@ -52,7 +52,7 @@ fn thousand_and_one_plans_are_certified_g2_short_and_steady() {
     for i in 0..=1000 {
         let t = i as f64 / 10.0;
         let problem = scene.problem_at(t);
-        let plan = planner.plan(&problem);
+        let plan = planner.plan(&problem, 0.0);
         let what = format!("t = {t:.1}");
         assert_certified_and_checked(&plan, &problem.obstacles, &what);
         repaired += usize::from(plan.status == PlanStatus::Repaired);

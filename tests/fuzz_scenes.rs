@@ -12,11 +12,12 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use gtvp::planner::{GtvpPlanner, PathPlanner};
+use gtvp::planner::PathPlanner;
 use gtvp::robot::SnakeModel;
-use gtvp::scene::Scene;
+use gtvp::scene::{Scene, Setup};
 use gtvp::sim::run::{RunOptions, run};
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed, TestRng, TestRunner};
 
 /// The most this test binary may hold allocated at once.
@@ -281,8 +282,9 @@ fn exercise(
             return Ok("refused at load");
         }
     };
-    let params = scene.planner_params_for(robot);
-    let mut planner = match GtvpPlanner::new(params) {
+    let setup = Setup::with_robot(scene, robot.clone(), project().join("robots/snake.urdf"));
+    let scene = &setup.scene;
+    let mut planner = match setup.gtvp() {
         Ok(p) => p,
         Err(_) => return Ok("bad parameters"),
     };
@@ -302,7 +304,7 @@ fn exercise(
         duration: Some(scene.dt * 6.0),
         ..RunOptions::default()
     };
-    match run(&scene, &options, &mut []) {
+    match run(&setup, &options, &mut []) {
         Ok(_) => Ok("ran"),
         Err(e) if !e.to_string().is_empty() => Ok("run refused"),
         Err(_) => Err(format!("{name}: an empty run error")),
@@ -317,7 +319,10 @@ fn mutated_scene_files_end_in_a_result_or_a_clear_error() {
     std::fs::create_dir_all(&dir).expect("temp dir");
     let config = Config {
         cases: 1000,
-        failure_persistence: None,
+        // Shrunk failures are kept and replayed first on every run (commit the file).
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
+            "tests/proptest-regressions/fuzz_scenes.txt",
+        ))),
         rng_seed: RngSeed::Fixed(0x6675_7a7a),
         ..Config::default()
     };

@@ -2,12 +2,12 @@
 //! same controller, physics and measurement, seeded and reproducible.
 
 use gtvp::planner::PlannerKind;
-use gtvp::scene::Scene;
+use gtvp::scene::Setup;
 use gtvp::sim::controller::Adoption;
 use gtvp::sim::run::{RunOptions, RunSummary, run};
 
 fn run_with(kind: PlannerKind, seed: u64, adoption: Adoption, duration: f64) -> RunSummary {
-    let scene = Scene::load("five_obstacles").unwrap_or_else(|e| panic!("{e}"));
+    let setup = Setup::load("five_obstacles", None).unwrap_or_else(|e| panic!("{e}"));
     let options = RunOptions {
         duration: Some(duration),
         planner: kind,
@@ -15,7 +15,7 @@ fn run_with(kind: PlannerKind, seed: u64, adoption: Adoption, duration: f64) -> 
         adoption,
         ..RunOptions::default()
     };
-    run(&scene, &options, &mut []).unwrap_or_else(|e| panic!("{}: {e}", kind.name()))
+    run(&setup, &options, &mut []).unwrap_or_else(|e| panic!("{}: {e}", kind.name()))
 }
 
 /// What a run leaves once the timings are taken out.
@@ -36,7 +36,12 @@ fn every_planner_drives_the_scene_loop_and_the_checked_controller_keeps_the_body
         assert_eq!(s.planner, what);
         assert_eq!(s.replans, 120, "{what}");
         assert_eq!(s.infeasible_ticks, 0, "{what}");
-        assert!(s.plan_time_us.median > 0.0, "{what}");
+        // Every replan was timed: no zero or unmeasured time among them.
+        let t = &s.plan_time_us;
+        assert!(
+            t.min > 0.0 && t.min <= t.median && t.median <= t.max && t.max.is_finite(),
+            "{what}: {t:?}"
+        );
         // Whatever the planner, the checked controller only takes plans that keep the body clear.
         assert_eq!(s.contact_steps, 0, "{what}");
         assert!(

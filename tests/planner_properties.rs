@@ -14,8 +14,9 @@ use std::f64::consts::{PI, TAU};
 
 use common::{end_tangents, sampled_clearance};
 use gtvp::geometry::{Pose2, Shape, ShapeClass, Vec2};
-use gtvp::planner::{GtvpPlanner, Obstacle, PlannerParams, PlanningProblem};
+use gtvp::planner::{GtvpPlanner, Obstacle, PathPlanner, PlannerParams, PlanningProblem};
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed, TestRng, TestRunner};
 
 fn shape() -> impl Strategy<Value = Shape> {
@@ -114,7 +115,10 @@ fn case() -> impl Strategy<Value = Case> {
 fn ten_thousand_random_scenes_are_certified_or_refused() {
     let config = Config {
         cases: 10_000,
-        failure_persistence: None,
+        // Shrunk failures are kept and replayed first on every run (commit the file).
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
+            "tests/proptest-regressions/planner_properties.txt",
+        ))),
         rng_seed: RngSeed::Fixed(0x6774_7670),
         ..Config::default()
     };
@@ -124,7 +128,7 @@ fn ten_thousand_random_scenes_are_certified_or_refused() {
     let at_ends = Cell::new(0usize);
     let result = runner.run(&case(), |case| {
         let mut planner = GtvpPlanner::new(case.params.clone()).expect("valid parameters");
-        let plan = planner.plan(&case.problem);
+        let plan = planner.plan(&case.problem, 0.0);
         if plan.is_feasible() {
             feasible.set(feasible.get() + 1);
             blocked.set(blocked.get() + usize::from(plan.obstacles.iter().any(|o| o.blocking)));

@@ -4,13 +4,13 @@
 
 use std::process::Command;
 
-use gtvp::scene::Scene;
+use gtvp::scene::Setup;
 use gtvp::sim::controller::Mode;
 use gtvp::sim::run::{RunOptions, RunSummary, run};
 
 fn run_scene(name: &str) -> RunSummary {
-    let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
-    run(&scene, &RunOptions::default(), &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
+    let setup = Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"));
+    run(&setup, &RunOptions::default(), &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 /// The acceptance of a scene the snake must complete: clearance at every
@@ -44,7 +44,8 @@ fn assert_completed(s: &RunSummary) {
     );
     // Every step was measured and every period replanned.
     assert_eq!(s.steps, (s.duration / s.dt).round() as usize);
-    assert_eq!(s.node_min_clearance.len(), 19);
+    let setup = Setup::load(what, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.node_min_clearance.len(), setup.robot.key_node_count());
 }
 
 #[test]

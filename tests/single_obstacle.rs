@@ -6,7 +6,7 @@ mod common;
 
 use common::{assert_certified_and_checked, end_tangents, scene_and_planner};
 use gtvp::geometry::Vec2;
-use gtvp::planner::{GtvpPlanner, MidMethod, PlannerParams};
+use gtvp::planner::{GtvpPlanner, MidMethod, PathPlanner, PlannerParams};
 
 fn check_scene(name: &str) -> usize {
     let (scene, mut planner) = scene_and_planner(name);
@@ -23,7 +23,7 @@ fn check_scene(name: &str) -> usize {
     for i in 0..=ticks {
         let t = i as f64 * scene.replan_period;
         let problem = scene.problem_at(t);
-        let plan = planner.plan(&problem);
+        let plan = planner.plan(&problem, 0.0);
         let what = format!("{name} at t = {t:.1}");
         assert_certified_and_checked(&plan, &problem.obstacles, &what);
         let (a, b) = end_tangents(&plan.pieces);
@@ -64,7 +64,7 @@ fn irregular_figure_4_bounding_construction() {
     let (scene, mut planner) = scene_and_planner("irregular");
     assert!(check_scene("irregular") > 300);
     // Eq. 10: four curve points, the corners of the amplified bounding box.
-    let plan = planner.plan(&scene.problem_at(10.0));
+    let plan = planner.plan(&scene.problem_at(10.0), 0.0);
     let blob = plan
         .obstacles
         .iter()

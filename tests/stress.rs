@@ -10,9 +10,9 @@
 
 use std::path::PathBuf;
 
+use gtvp::planner::PathPlanner;
 use gtvp::planner::validity::check_path;
-use gtvp::robot::SnakeModel;
-use gtvp::scene::Scene;
+use gtvp::scene::Setup;
 use gtvp::stress::dense::dense_clearance;
 use gtvp::stress::{StressOptions, Totals, default_robot, stress};
 
@@ -72,13 +72,11 @@ fn the_same_seed_generates_the_same_scenes() {
 /// Regression: found by `gtvp stress --seed 1`; GTVP refused where RRT*
 /// found a passage only a little wider than the margin.
 fn guided_fallback_finds_the_narrow_passage(scene: &str, t: f64) {
-    let scene = Scene::load(scene).expect("scene");
-    let robot = SnakeModel::load(&scene.robot_urdf).expect("robot");
-    let params = scene.planner_params_for(&robot);
-    let margin = params.margin;
-    let problem = scene.problem_at(t);
-    let mut planner = gtvp::planner::GtvpPlanner::new(params).expect("params");
-    let plan = planner.plan(&problem);
+    let setup = Setup::load(scene, None).expect("scene");
+    let margin = setup.params.margin;
+    let problem = setup.scene.problem_at(t);
+    let mut planner = setup.gtvp().expect("params");
+    let plan = planner.plan(&problem, 0.0);
     assert!(plan.is_feasible(), "{:?}", plan.infeasible);
     let check = check_path(&plan.pieces, &problem, margin);
     assert!(check.is_valid(), "{:?}", check.fault());

@@ -37,16 +37,17 @@ pub use crate::stats::Stats;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::geometry::Vec2;
+use crate::geometry::{Vec2, body_clearance, curve_distance};
 use crate::planner::bezier::sample_path;
-use crate::planner::gtvp::curve_distance;
+
 use crate::planner::validity::check_path;
 use crate::planner::{
-    BaselineParams, Bezier, GtvpPlanner, PathPlanner, Plan, PlanStatus, PlannerKind, PlannerParams,
+    BaselineParams, Bezier, GtvpPlanner, ParamError, PathPlanner, Plan, PlanStatus, PlannerKind,
+    PlannerParams, shapes,
 };
-use crate::robot::{ArcLengthPath, FollowTheLeader, RobotError, SnakeModel};
-use crate::scene::Scene;
-use crate::sim::controller::{Adoption, body_clearance};
+use crate::robot::{ArcLengthPath, FollowTheLeader, SnakeModel};
+use crate::scene::{Scene, Setup};
+use crate::sim::controller::Adoption;
 use crate::sim::run::{Observer, RunError, RunOptions, RunSummary, StepView};
 
 /// Sample spacing for the change between consecutive plans (m).
@@ -59,11 +60,14 @@ pub const ORDERS: [usize; 4] = [3, 5, 7, 9];
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
     #[error(transparent)]
-    Robot(#[from] RobotError),
-    #[error(transparent)]
     Run(#[from] RunError),
-    #[error("{0}")]
-    Options(String),
+    #[error("planner parameters: {0}")]
+    Params(#[from] ParamError),
+    /// The window is not a span within the scene's duration.
+    #[error("window {start}..{end}: must be a span within the scene's 0..{duration} s")]
+    Window { start: f64, end: f64, duration: f64 },
+    #[error("runs: must be at least 1")]
+    Runs,
     #[error("cannot write {path}: {message}")]
     Write { path: PathBuf, message: String },
 }
@@ -76,7 +80,6 @@ pub struct CompareOptions {
     pub runs: usize,
     pub seed: u64,
     pub out: PathBuf,
-    pub robot: Option<PathBuf>,
     pub baseline: BaselineParams,
 }
 
@@ -224,45 +227,83 @@ pub struct CompareResults {
     pub wall_seconds: f64,
 }
 
-/// The files `compare` writes.
-pub const FILES: [&str; 11] = [
-    "report.md",
-    "table1.md",
-    "table2.md",
-    "results.json",
-    "fig9_clearance.svg",
-    "fig13_paths.svg",
-    "fig10_rrt.svg",
-    "fig11_rrt_star.svg",
-    "fig12_rrt_connect.svg",
-    "fig14_plan_time.svg",
-    "fig14_plan_time_window.svg",
+/// The files `compare` writes, each named once.
+pub mod file {
+    pub const REPORT: &str = "report.md";
+    pub const TABLE1: &str = "table1.md";
+    pub const TABLE2: &str = "table2.md";
+    pub const RESULTS: &str = "results.json";
+    pub const FIG9_CLEARANCE: &str = "fig9_clearance.svg";
+    pub const FIG10_RRT: &str = "fig10_rrt.svg";
+    pub const FIG11_RRT_STAR: &str = "fig11_rrt_star.svg";
+    pub const FIG12_RRT_CONNECT: &str = "fig12_rrt_connect.svg";
+    pub const FIG13_PATHS: &str = "fig13_paths.svg";
+    pub const FIG14_PLAN_TIME: &str = "fig14_plan_time.svg";
+    pub const FIG14_PLAN_TIME_WINDOW: &str = "fig14_plan_time_window.svg";
+}
+
+/// The figures with their captions, in the report's order.
+pub const FIGURES: [(&str, &str); 7] = [
+    (
+        file::FIG14_PLAN_TIME,
+        "Figure 14: plan time at the window's end",
+    ),
+    (
+        file::FIG14_PLAN_TIME_WINDOW,
+        "Plan time over every tick of the window",
+    ),
+    (
+        file::FIG13_PATHS,
+        "Figure 13: every method's path at six instants",
+    ),
+    (file::FIG10_RRT, "Figure 10: RRT"),
+    (file::FIG11_RRT_STAR, "Figure 11: RRT* (the paper: Q-RRT*)"),
+    (
+        file::FIG12_RRT_CONNECT,
+        "Figure 12: RRT-Connect (the paper: MDA+RRT)",
+    ),
+    (
+        file::FIG9_CLEARANCE,
+        "Figure 9: clearance of each key node of the simulated snake (GTVP)",
+    ),
 ];
+
+/// Every file `compare` writes: the tables and results, then the figures.
+pub const FILES: [&str; 11] = {
+    const TABLES: [&str; 4] = [file::REPORT, file::TABLE1, file::TABLE2, file::RESULTS];
+    let mut out = [""; 11];
+    let mut i = 0;
+    while i < TABLES.len() {
+        out[i] = TABLES[i];
+        i += 1;
+    }
+    while i < out.len() {
+        out[i] = FIGURES[i - TABLES.len()].0;
+        i += 1;
+    }
+    out
+};
 
 /// Run every experiment and write the report into `options.out`.
 pub fn compare(
-    scene: &Scene,
+    setup: &Setup,
     options: &CompareOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<CompareResults, CompareError> {
     let started = Instant::now();
+    let (scene, robot, params) = (&setup.scene, &setup.robot, &setup.params);
     let (w0, w1) = options.window;
     if !(w0.is_finite() && w1.is_finite() && 0.0 <= w0 && w0 < w1 && w1 <= scene.duration) {
-        return Err(CompareError::Options(format!(
-            "--window {w0}..{w1}: must be a span within the scene's 0..{} s",
-            scene.duration
-        )));
+        return Err(CompareError::Window {
+            start: w0,
+            end: w1,
+            duration: scene.duration,
+        });
     }
     if options.runs == 0 {
-        return Err(CompareError::Options("--runs must be at least 1".into()));
+        return Err(CompareError::Runs);
     }
-    options.baseline.validate().map_err(CompareError::Options)?;
-    let urdf = options
-        .robot
-        .clone()
-        .unwrap_or_else(|| scene.robot_urdf.clone());
-    let robot = SnakeModel::load(&urdf)?;
-    let params = scene.planner_params_for(&robot);
+    options.baseline.validate()?;
     let period = scene.replan_period;
 
     let mut methods = Vec::new();
@@ -272,16 +313,16 @@ pub fn compare(
     };
     for kind in PlannerKind::ALL {
         progress(&format!("{}: plans at t = {w1} s", kind.label()));
-        let end = end_runs(scene, &params, options, kind)?;
+        let end = end_runs(setup, options, kind)?;
         progress(&format!("{}: window {w0}..{w1} s", kind.label()));
-        let (ticks, snapshots) = window_plans(scene, &robot, &params, options, kind)?;
+        let (ticks, snapshots) = window_plans(setup, options, kind)?;
         progress(&format!("{}: simulation, checked adoption", kind.label()));
-        let (sim, nodes) = simulate(scene, &urdf, options, kind, Adoption::Checked)?;
+        let (sim, nodes) = simulate(setup, options, kind, Adoption::Checked)?;
         progress(&format!(
             "{}: simulation, following every plan",
             kind.label()
         ));
-        let (sim_always, _) = simulate(scene, &urdf, options, kind, Adoption::Always)?;
+        let (sim_always, _) = simulate(setup, options, kind, Adoption::Always)?;
         if kind == PlannerKind::Gtvp {
             fig9 = nodes;
         }
@@ -304,7 +345,7 @@ pub fn compare(
     progress("Table 2: GTVP orders 3, 5, 7, 9");
     let orders = ORDERS
         .iter()
-        .map(|&n| order_run(scene, &params, n))
+        .map(|&n| order_run(scene, params, n))
         .collect::<Result<Vec<_>, _>>()?;
 
     let ratio = {
@@ -353,27 +394,17 @@ pub fn compare(
     Ok(results)
 }
 
-fn build(
-    kind: PlannerKind,
-    params: &PlannerParams,
-    options: &CompareOptions,
-    seed: u64,
-) -> Result<Box<dyn PathPlanner>, CompareError> {
-    kind.build(params, &options.baseline, seed)
-        .map_err(CompareError::Options)
-}
-
 /// Figure 14: `runs` fresh planners at the window's end: (time in us, length in mm when valid).
 fn end_runs(
-    scene: &Scene,
-    params: &PlannerParams,
+    setup: &Setup,
     options: &CompareOptions,
     kind: PlannerKind,
 ) -> Result<Vec<(f64, Option<f64>)>, CompareError> {
-    let problem = scene.problem_at(options.window.1);
+    let problem = setup.scene.problem_at(options.window.1);
     let mut out = Vec::with_capacity(options.runs);
     for run in 0..options.runs {
-        let mut planner = build(kind, params, options, options.seed.wrapping_add(run as u64))?;
+        let seed = options.seed.wrapping_add(run as u64);
+        let mut planner = setup.planner(kind, &options.baseline, seed)?;
         let started = Instant::now();
         let plan = planner.plan(&problem, 0.0);
         let us = started.elapsed().as_secs_f64() * 1e6;
@@ -396,15 +427,14 @@ fn ticks_until(end: f64, period: f64) -> impl Iterator<Item = f64> {
 
 /// Plans at every tick of the window, and the six snapshots.
 fn window_plans(
-    scene: &Scene,
-    robot: &SnakeModel,
-    params: &PlannerParams,
+    setup: &Setup,
     options: &CompareOptions,
     kind: PlannerKind,
 ) -> Result<(Vec<Tick>, Vec<Snapshot>), CompareError> {
+    let (scene, robot) = (&setup.scene, &setup.robot);
     let (w0, w1) = options.window;
     let period = scene.replan_period;
-    let mut planner = build(kind, params, options, options.seed)?;
+    let mut planner = setup.planner(kind, &options.baseline, options.seed)?;
     let mapping = FollowTheLeader::new(
         robot,
         scene.task.start,
@@ -546,8 +576,11 @@ fn judge(
         change_mm,
         deflection_deg: body.largest_deflection.to_degrees(),
         clamped_joints: body.clamped,
-        body_clearance_mm: body_clearance(&body.realized, &problem.obstacles, robot.link_radius())
-            * 1e3,
+        body_clearance_mm: body_clearance(
+            &body.realized,
+            shapes(&problem.obstacles),
+            robot.link_radius(),
+        ) * 1e3,
     }
 }
 
@@ -608,8 +641,7 @@ impl Observer for WindowObserver {
 }
 
 fn simulate(
-    scene: &Scene,
-    urdf: &Path,
+    setup: &Setup,
     options: &CompareOptions,
     kind: PlannerKind,
     adoption: Adoption,
@@ -624,17 +656,16 @@ fn simulate(
         contact_steps: 0,
     };
     let run_options = RunOptions {
-        robot: Some(urdf.to_path_buf()),
         planner: kind,
         seed: options.seed,
         baseline: options.baseline.clone(),
         adoption,
         ..RunOptions::default()
     };
-    let s = crate::sim::run::run(scene, &run_options, &mut [&mut observer])?;
+    let s = crate::sim::run::run(setup, &run_options, &mut [&mut observer])?;
     Ok((
         SimRun {
-            summary_json: crate::export::summary::summary_json(&s, scene),
+            summary_json: crate::export::summary::summary_json(&s, &setup.scene),
             summary: s,
             window_min_clearance_mm: observer.min_clearance * 1e3,
             window_contact_steps: observer.contact_steps,
@@ -651,7 +682,7 @@ fn order_run(
 ) -> Result<OrderResults, CompareError> {
     let mut p = params.clone();
     p.order = order;
-    let mut planner = GtvpPlanner::new(p).map_err(CompareError::Options)?;
+    let mut planner = GtvpPlanner::new(p)?;
     let (mut certified, mut repaired, mut infeasible) = (0, 0, Vec::new());
     let mut times = Vec::new();
     let mut changes = Vec::new();
@@ -662,7 +693,7 @@ fn order_run(
     for t in ticks_until(scene.duration, scene.replan_period) {
         let problem = scene.problem_at(t);
         let started = Instant::now();
-        let plan = planner.plan(&problem);
+        let plan = planner.plan(&problem, 0.0);
         times.push(started.elapsed().as_secs_f64() * 1e6);
         let valid = is_valid(&plan, &problem);
         match plan.status {
@@ -730,30 +761,30 @@ fn write_all(scene: &Scene, results: &CompareResults, out: &Path) -> Result<(), 
         std::fs::write(&path, text).map_err(|e| fail(&path, &e))
     };
     write(
-        "results.json",
-        serde_json::to_string_pretty(results).map_err(|e| fail(&out.join("results.json"), &e))?,
+        file::RESULTS,
+        serde_json::to_string_pretty(results).map_err(|e| fail(&out.join(file::RESULTS), &e))?,
     )?;
-    write("table1.md", report::table1(results))?;
-    write("table2.md", report::table2(results))?;
-    write("report.md", report::report(results))?;
+    write(file::TABLE1, report::table1(results))?;
+    write(file::TABLE2, report::table2(results))?;
+    write(file::REPORT, report::report(results))?;
     let plot = |name: &str, draw: &dyn Fn(&Path) -> Result<(), String>| {
         let path = out.join(name);
         draw(&path).map_err(|e| fail(&path, &e))
     };
-    plot("fig14_plan_time.svg", &|p| {
+    plot(file::FIG14_PLAN_TIME, &|p| {
         plot::plan_times(results, p, false)
     })?;
-    plot("fig14_plan_time_window.svg", &|p| {
+    plot(file::FIG14_PLAN_TIME_WINDOW, &|p| {
         plot::plan_times(results, p, true)
     })?;
-    plot("fig13_paths.svg", &|p| plot::paths(scene, results, None, p))?;
+    plot(file::FIG13_PATHS, &|p| plot::paths(scene, results, None, p))?;
     for (kind, name) in [
-        (PlannerKind::Rrt, "fig10_rrt.svg"),
-        (PlannerKind::RrtStar, "fig11_rrt_star.svg"),
-        (PlannerKind::RrtConnect, "fig12_rrt_connect.svg"),
+        (PlannerKind::Rrt, file::FIG10_RRT),
+        (PlannerKind::RrtStar, file::FIG11_RRT_STAR),
+        (PlannerKind::RrtConnect, file::FIG12_RRT_CONNECT),
     ] {
         plot(name, &|p| plot::paths(scene, results, Some(kind), p))?;
     }
-    plot("fig9_clearance.svg", &|p| plot::node_clearance(results, p))?;
+    plot(file::FIG9_CLEARANCE, &|p| plot::node_clearance(results, p))?;
     Ok(())
 }

@@ -279,9 +279,11 @@ pub fn table1(r: &CompareResults) -> String {
          follow-the-leader mapping (joint targets clamped at the limits), its links as capsules, \
          exact distances. \"Following every plan\": `gtvp scene {} --planner NAME --seed {} --adopt always`; \
          \"checked controller\": the same with `--adopt checked` (the default: a plan is adopted only \
-         when the body can move onto it without a key node jumping more than 30 mm and stays clear, \
+         when the body can move onto it without a key node jumping more than {:.0} mm and stays clear, \
          else the body holds or retreats). Same controller and physics for every planner.",
-        r.scene, r.seed
+        r.scene,
+        r.seed,
+        crate::sim::controller::JUMP_LIMIT * 1e3
     );
     s
 }
@@ -408,30 +410,7 @@ pub fn report(r: &CompareResults) -> String {
          MDA+RRT are represented here by RRT* and RRT-Connect, their well-documented relatives.\n"
     );
     let _ = writeln!(s, "## Figures\n");
-    for (file, what) in [
-        (
-            "fig14_plan_time.svg",
-            "Figure 14: plan time at the window's end",
-        ),
-        (
-            "fig14_plan_time_window.svg",
-            "Plan time over every tick of the window",
-        ),
-        (
-            "fig13_paths.svg",
-            "Figure 13: every method's path at six instants",
-        ),
-        ("fig10_rrt.svg", "Figure 10: RRT"),
-        ("fig11_rrt_star.svg", "Figure 11: RRT* (the paper: Q-RRT*)"),
-        (
-            "fig12_rrt_connect.svg",
-            "Figure 12: RRT-Connect (the paper: MDA+RRT)",
-        ),
-        (
-            "fig9_clearance.svg",
-            "Figure 9: clearance of each key node of the simulated snake (GTVP)",
-        ),
-    ] {
+    for (file, what) in super::FIGURES {
         let _ = writeln!(s, "### {what}\n\n![{what}]({file})\n");
     }
     let _ = writeln!(s, "## Protocol\n");

@@ -2,32 +2,28 @@
 
 use serde_json::{Value, json};
 
-use crate::geometry::Vec2;
-use crate::planner::{Plan, PlanStatus, Repair};
+use crate::geometry::{Units, Vec2};
+use crate::planner::{Plan, Repair};
 
-fn point(p: Vec2, k: f64) -> Value {
-    json!([p.x * k, p.y * k])
+fn point(p: Vec2, per_metre: f64) -> Value {
+    json!([p.x * per_metre, p.y * per_metre])
 }
 
-fn opt_point(p: Option<Vec2>, k: f64) -> Value {
-    p.map_or(Value::Null, |p| point(p, k))
+fn opt_point(p: Option<Vec2>, per_metre: f64) -> Value {
+    p.map_or(Value::Null, |p| point(p, per_metre))
 }
 
 fn finite(v: f64) -> Value {
     if v.is_finite() { json!(v) } else { Value::Null }
 }
 
-/// The plan's JSON; `k` converts metres to scene units, `units` names them.
-pub fn plan_to_json(plan: &Plan, t: f64, k: f64, units: &str, plan_time_us: f64) -> Value {
-    let status = match plan.status {
-        PlanStatus::Certified => "certified",
-        PlanStatus::Repaired => "repaired",
-        PlanStatus::Infeasible => "infeasible",
-    };
+/// The plan's JSON, lengths in `units`.
+pub fn plan_to_json(plan: &Plan, t: f64, units: Units, plan_time_us: f64) -> Value {
+    let per_metre = units.from_si();
     let segments: Vec<Value> = plan
         .pieces
         .iter()
-        .map(|b| json!({ "control_points": b.points.iter().map(|p| point(*p, k)).collect::<Vec<_>>() }))
+        .map(|b| json!({ "control_points": b.points.iter().map(|p| point(*p, per_metre)).collect::<Vec<_>>() }))
         .collect();
     let obstacles: Vec<Value> = plan
         .obstacles
@@ -37,15 +33,15 @@ pub fn plan_to_json(plan: &Plan, t: f64, k: f64, units: &str, plan_time_us: f64)
                 "name": o.name,
                 "class": o.class,
                 "blocking": o.blocking,
-                "x_left": opt_point(o.x_left, k),
-                "x_right": opt_point(o.x_right, k),
-                "center_point": opt_point(o.center_point, k),
-                "feature_points": o.feature_points.iter().map(|p| point(*p, k)).collect::<Vec<_>>(),
-                "fuzzy_center": point(o.fuzzy_center, k),
+                "x_left": opt_point(o.x_left, per_metre),
+                "x_right": opt_point(o.x_right, per_metre),
+                "center_point": opt_point(o.center_point, per_metre),
+                "feature_points": o.feature_points.iter().map(|p| point(*p, per_metre)).collect::<Vec<_>>(),
+                "fuzzy_center": point(o.fuzzy_center, per_metre),
                 "side": o.side,
                 "scale": o.scale,
-                "amplified_points": o.amplified_points.iter().map(|p| point(*p, k)).collect::<Vec<_>>(),
-                "clearance": finite(o.clearance * k),
+                "amplified_points": o.amplified_points.iter().map(|p| point(*p, per_metre)).collect::<Vec<_>>(),
+                "clearance": finite(o.clearance * per_metre),
             })
         })
         .collect();
@@ -56,25 +52,25 @@ pub fn plan_to_json(plan: &Plan, t: f64, k: f64, units: &str, plan_time_us: f64)
             Repair::RaiseScale { obstacle, scale } => json!({"kind": "raise_scale", "obstacle": obstacle, "scale": scale}),
             Repair::FlipSide { obstacle, side } => json!({"kind": "flip_side", "obstacle": obstacle, "side": side}),
             Repair::PushControlPoints { obstacle, points, distance } => {
-                json!({"kind": "push_control_points", "obstacle": obstacle, "points": points, "distance": distance * k})
+                json!({"kind": "push_control_points", "obstacle": obstacle, "points": points, "distance": distance * per_metre})
             }
         })
         .collect();
     let m = &plan.metrics;
     json!({
         "t": t,
-        "units": units,
-        "status": status,
+        "units": units.symbol(),
+        "status": plan.status.name(),
         "method": plan.method.name(),
-        "margin": plan.margin * k,
-        "certified_clearance": finite(m.certified_clearance * k),
-        "min_radius": finite(m.min_radius * k),
-        "length": m.length * k,
+        "margin": plan.margin * per_metre,
+        "certified_clearance": finite(m.certified_clearance * per_metre),
+        "min_radius": finite(m.min_radius * per_metre),
+        "length": m.length * per_metre,
         "continuity": m.continuity,
         "order": plan.pieces.first().map(|b| b.degree()),
         "plan_time_us": plan_time_us,
         "segments": segments,
-        "control_polygon": plan.control_polygon.iter().map(|p| point(*p, k)).collect::<Vec<_>>(),
+        "control_polygon": plan.control_polygon.iter().map(|p| point(*p, per_metre)).collect::<Vec<_>>(),
         "obstacles": obstacles,
         "repairs": repairs,
         "groups": plan.groups,

@@ -5,76 +5,76 @@ use serde_json::{Value, json};
 use crate::scene::Scene;
 use crate::sim::run::{Minimum, RunSummary};
 
-fn minimum(m: &Minimum, k: f64) -> Value {
+fn minimum(m: &Minimum, per_metre: f64) -> Value {
     if m.value.is_finite() {
-        json!({"value": m.value * k, "t": m.t})
+        json!({"value": m.value * per_metre, "t": m.t})
     } else {
         Value::Null
     }
 }
 
-pub fn summary_json(s: &RunSummary, scene: &Scene) -> Value {
-    let k = scene.units.from_si();
+pub fn summary_json(summary: &RunSummary, scene: &Scene) -> Value {
+    let per_metre = scene.units.from_si();
     json!({
-        "scene": s.scene,
-        "robot": s.robot,
-        "planner": s.planner,
-        "adoption": s.adoption,
-        "prediction": s.prediction,
+        "scene": summary.scene,
+        "robot": summary.robot,
+        "planner": summary.planner,
+        "adoption": summary.adoption,
+        "prediction": summary.prediction,
         "units": scene.units.symbol(),
-        "duration": s.duration,
-        "dt": s.dt,
-        "replan_period": s.replan_period,
-        "steps": s.steps,
-        "replans": s.replans,
-        "safety_distance": s.safety_distance * k,
-        "margin": s.margin * k,
+        "duration": summary.duration,
+        "dt": summary.dt,
+        "replan_period": summary.replan_period,
+        "steps": summary.steps,
+        "replans": summary.replans,
+        "safety_distance": summary.safety_distance * per_metre,
+        "margin": summary.margin * per_metre,
         "min_clearance": {
-            "value": s.min_clearance.value * k,
-            "t": s.min_clearance.t,
-            "link": s.min_clearance_link,
-            "obstacle": s.min_clearance_obstacle,
+            "value": summary.min_clearance.value * per_metre,
+            "t": summary.min_clearance.t,
+            "link": summary.min_clearance_link,
+            "obstacle": summary.min_clearance_obstacle,
         },
-        "node_min_clearance": s.node_min_clearance.iter().map(|m| minimum(m, k)).collect::<Vec<_>>(),
-        "contacts": {"steps": s.contact_steps, "max_pairs": s.max_contacts, "deepest_penetration": s.deepest_penetration * k},
-        "intervals": s.intervals,
-        "holds": s.holds,
-        "retreats": s.retreats,
-        "infeasible_ticks": s.infeasible_ticks,
-        "rejected_ticks": s.rejected_ticks,
-        "plan_time_us": s.plan_time_us,
+        "node_min_clearance": summary.node_min_clearance.iter().map(|m| minimum(m, per_metre)).collect::<Vec<_>>(),
+        "contacts": {"steps": summary.contact_steps, "max_pairs": summary.max_contacts, "deepest_penetration": summary.deepest_penetration * per_metre},
+        "intervals": summary.intervals,
+        "holds": summary.holds,
+        "retreats": summary.retreats,
+        "infeasible_ticks": summary.infeasible_ticks,
+        "rejected_ticks": summary.rejected_ticks,
+        "plan_time_us": summary.plan_time_us,
         "tracking": {
-            "joint_error_max_rad": s.joint_error_max,
-            "joint_error_rms_rad": s.joint_error_rms,
-            "tip_error_max": s.tip_error_max * k,
+            "joint_error_max_rad": summary.joint_error_max,
+            "joint_error_rms_rad": summary.joint_error_rms,
+            "tip_error_max": summary.tip_error_max * per_metre,
         },
-        "joint_limit_excess_rad": s.joint_limit_excess,
-        "deployed_at": s.deployed_at,
-        "tip_to_end_max": s.tip_to_end_max.map(|d| d * k),
-        "largest_deflection_rad": s.largest_deflection,
-        "clamped_steps": s.clamped_steps,
-        "diverged_at": s.diverged_at,
-        "unavoidable": s.unavoidable.iter().map(|e| json!({
+        "joint_limit_excess_rad": summary.joint_limit_excess,
+        "deployed_at": summary.deployed_at,
+        "tip_to_end_max": summary.tip_to_end_max.map(|d| d * per_metre),
+        "largest_deflection_rad": summary.largest_deflection,
+        "clamped_steps": summary.clamped_steps,
+        "diverged_at": summary.diverged_at,
+        "unavoidable": summary.unavoidable.iter().map(|e| json!({
             "t": e.t,
             "obstacle": e.obstacle,
-            "predicted_clearance": e.predicted_clearance * k,
-            "clearance": e.clearance * k,
-            "closing_speed": e.closing_speed * k,
-            "retract_speed": e.retract_speed * k,
+            "predicted_clearance": e.predicted_clearance * per_metre,
+            "clearance": e.clearance * per_metre,
+            "closing_speed": e.closing_speed * per_metre,
+            "retract_speed": e.retract_speed * per_metre,
             "time_to_safety": e.time_to_safety,
             "time_to_retract": e.time_to_retract,
             "first_observable": e.first_observable,
             "unavoidable": e.unavoidable,
         })).collect::<Vec<_>>(),
-        "wall_seconds": s.wall_seconds,
-        "sim_seconds_per_wall_second": s.sim_seconds_per_wall_second,
-        "check_failures": s.check_failures(),
+        "wall_seconds": summary.wall_seconds,
+        "sim_seconds_per_wall_second": summary.sim_seconds_per_wall_second,
+        "check_failures": summary.check_failures(),
     })
 }
 
 /// The human-readable table printed at the end of a run.
-pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
-    let k = scene.units.from_si();
+pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
+    let per_metre = scene.units.from_si();
     let u = scene.units.symbol();
     let mut t = String::new();
     let mut line = |a: &str, b: String| t.push_str(&format!("  {a:<28} {b}\n"));
@@ -82,36 +82,36 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
         "scene / robot / planner",
         format!(
             "{} / {} / {} (adoption: {})",
-            s.scene,
-            s.robot,
-            s.planner,
-            s.adoption.name()
+            summary.scene,
+            summary.robot,
+            summary.planner,
+            summary.adoption.name()
         ),
     );
     line(
         "simulated",
         format!(
             "{:.1} s in {} steps of {:.4} s, {} replans every {:.4} s",
-            s.duration, s.steps, s.dt, s.replans, s.replan_period
+            summary.duration, summary.steps, summary.dt, summary.replans, summary.replan_period
         ),
     );
     line(
         "min clearance",
         format!(
             "{:.1} {u} at t = {:.2} s ({} to {}); safety {:.1} {u}, path margin {:.1} {u}",
-            s.min_clearance.value * k,
-            s.min_clearance.t,
-            s.min_clearance_link.as_deref().unwrap_or("-"),
-            s.min_clearance_obstacle.as_deref().unwrap_or("-"),
-            s.safety_distance * k,
-            s.margin * k
+            summary.min_clearance.value * per_metre,
+            summary.min_clearance.t,
+            summary.min_clearance_link.as_deref().unwrap_or("-"),
+            summary.min_clearance_obstacle.as_deref().unwrap_or("-"),
+            summary.safety_distance * per_metre,
+            summary.margin * per_metre
         ),
     );
-    let nodes: Vec<String> = s
+    let nodes: Vec<String> = summary
         .node_min_clearance
         .iter()
         .enumerate()
-        .map(|(i, m)| format!("d{}={:.0}@{:.1}", i + 1, m.value * k, m.t))
+        .map(|(i, m)| format!("d{}={:.0}@{:.1}", i + 1, m.value * per_metre, m.t))
         .collect();
     for chunk in nodes.chunks(6) {
         line("key nodes (min, at s)", chunk.join("  "));
@@ -120,12 +120,12 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
         "contacts",
         format!(
             "{} steps, at most {} pairs, deepest {:.2} {u}",
-            s.contact_steps,
-            s.max_contacts,
-            s.deepest_penetration * k
+            summary.contact_steps,
+            summary.max_contacts,
+            summary.deepest_penetration * per_metre
         ),
     );
-    let intervals: Vec<String> = s
+    let intervals: Vec<String> = summary
         .intervals
         .iter()
         .map(|i| {
@@ -133,19 +133,24 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
                 "{:?} {:.1}-{:.1} s",
                 i.mode,
                 i.start,
-                i.end.unwrap_or(s.duration)
+                i.end.unwrap_or(summary.duration)
             )
         })
         .collect();
     line(
         "holds / retreats",
-        format!("{} / {}  {}", s.holds, s.retreats, intervals.join(", ")),
+        format!(
+            "{} / {}  {}",
+            summary.holds,
+            summary.retreats,
+            intervals.join(", ")
+        ),
     );
     line(
         "infeasible / rejected ticks",
-        format!("{} / {}", s.infeasible_ticks, s.rejected_ticks),
+        format!("{} / {}", summary.infeasible_ticks, summary.rejected_ticks),
     );
-    let events: Vec<String> = s
+    let events: Vec<String> = summary
         .unavoidable
         .iter()
         .map(|e| {
@@ -158,7 +163,7 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
                 } else {
                     "avoidable"
                 },
-                e.closing_speed * k,
+                e.closing_speed * per_metre,
                 e.time_to_safety,
                 e.time_to_retract
             )
@@ -176,24 +181,24 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
         "plan time",
         format!(
             "median {:.1} us, p99 {:.1} us, max {:.1} us",
-            s.plan_time_us.median, s.plan_time_us.p99, s.plan_time_us.max
+            summary.plan_time_us.median, summary.plan_time_us.p99, summary.plan_time_us.max
         ),
     );
     line(
         "tracking",
         format!(
             "joints max {:.4} rad, rms {:.4} rad; tip max {:.1} {u}",
-            s.joint_error_max,
-            s.joint_error_rms,
-            s.tip_error_max * k
+            summary.joint_error_max,
+            summary.joint_error_rms,
+            summary.tip_error_max * per_metre
         ),
     );
     line(
         "deployed",
-        match (s.deployed_at, s.tip_to_end_max) {
+        match (summary.deployed_at, summary.tip_to_end_max) {
             (Some(t0), Some(d)) => format!(
                 "at t = {t0:.1} s; tip within {:.2} {u} of x_end after",
-                d * k
+                d * per_metre
             ),
             _ => "never".into(),
         },
@@ -202,11 +207,11 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
         "largest deflection asked",
         format!(
             "{:.1} deg; clamped in {} steps",
-            s.largest_deflection.to_degrees(),
-            s.clamped_steps
+            summary.largest_deflection.to_degrees(),
+            summary.clamped_steps
         ),
     );
-    if let Some(t0) = s.diverged_at {
+    if let Some(t0) = summary.diverged_at {
         line(
             "PHYSICS DIVERGED",
             format!("at t = {t0:.2} s (body crushed or flung away); the run stopped there"),
@@ -216,7 +221,7 @@ pub fn summary_table(s: &RunSummary, scene: &Scene) -> String {
         "speed",
         format!(
             "{:.1} simulated s per wall s ({:.2} s wall)",
-            s.sim_seconds_per_wall_second, s.wall_seconds
+            summary.sim_seconds_per_wall_second, summary.wall_seconds
         ),
     );
     t

@@ -60,7 +60,7 @@ pub fn step_json(v: &StepView<'_>) -> Value {
         "path": {"segments": segments},
         "clearance": {"min": m.min_clearance * k, "per_node": m.node_clearance.iter().map(|d| d * k).collect::<Vec<_>>()},
         "contacts": m.contacts,
-        "status": super::status_name(v.status),
+        "status": v.status.name(),
         "mode": v.controller.mode(),
         "plan_time_us": v.replan.map(|r| r.plan_time_us),
     })

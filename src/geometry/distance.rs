@@ -140,6 +140,56 @@ pub fn shape_distance(a: &WorldShape, b: &WorldShape) -> f64 {
     }
 }
 
+/// The point of `shape` closest to `p` (p itself when inside).
+pub fn closest_point(p: Vec2, shape: &WorldShape) -> Vec2 {
+    match shape {
+        WorldShape::Circle { center, radius } => {
+            let d = p - center;
+            let n = d.norm();
+            if n <= *radius {
+                p
+            } else {
+                center + d * (radius / n)
+            }
+        }
+        WorldShape::Polygon { vertices, .. } => {
+            if shape.contains(p) {
+                return p;
+            }
+            let m = vertices.len();
+            let mut best = (f64::INFINITY, p);
+            for i in 0..m {
+                let (a, b) = (vertices[i], vertices[(i + 1) % m]);
+                let ab = b - a;
+                let t = ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+                let c = a + ab * t;
+                let d = (c - p).norm();
+                if d < best.0 {
+                    best = (d, c);
+                }
+            }
+            best.1
+        }
+    }
+}
+
+/// A closed polygon whose edges cross (other than neighbours at their shared vertex).
+pub fn self_intersects(p: &[Vec2]) -> bool {
+    let n = p.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            // Adjacent edges share a vertex.
+            if j == i + 1 || (i == 0 && j == n - 1) {
+                continue;
+            }
+            if segments_intersect(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,18 +9,24 @@
 //! conservative point cloud (enough for the planner's hull-based feature
 //! points), not an exact offset curve.
 
+pub mod body_clearance;
+pub mod curve_distance;
 pub mod distance;
 pub mod hull;
 pub mod line;
 pub mod offset;
 pub mod shape;
+pub mod units;
 
+pub use body_clearance::body_clearance;
+pub use curve_distance::curve_distance;
 pub use distance::{
-    point_segment_distance, point_shape_distance, segment_segment_distance, segment_shape_distance,
-    shape_distance,
+    closest_point, point_segment_distance, point_shape_distance, segment_segment_distance,
+    segment_shape_distance, self_intersects, shape_distance,
 };
 pub use line::LineFrame;
 pub use shape::{Pose2, Shape, ShapeClass, WorldShape};
+pub use units::Units;
 
 /// A planar vector or point, in metres inside the code.
 pub type Vec2 = nalgebra::Vector2<f64>;

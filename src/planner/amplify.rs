@@ -198,3 +198,61 @@ pub fn pad_to(out: &mut Vec<Vec2>, min_points: usize) {
         out.insert(i + 1, mid);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line() -> LineFrame {
+        LineFrame::new(Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)).expect("a line")
+    }
+
+    #[test]
+    fn the_homothety_of_eq_7_when_along_equals_k() {
+        // K = O0 + k (E - O0): the misprinted Eq. 6 (k E - O0) would give (0.9, 0.3).
+        let (center, e) = (Vec2::new(0.5, 0.0), Vec2::new(0.7, 0.2));
+        let k = capped_homothety(e, center, 1.5, 1.5, &line());
+        assert!((k - Vec2::new(0.8, 0.3)).norm() < 1e-12, "{k:?}");
+        // Capped along the line, full across it.
+        let capped = capped_homothety(e, center, 1.5, 1.0, &line());
+        assert!((capped - Vec2::new(0.7, 0.3)).norm() < 1e-12, "{capped:?}");
+    }
+
+    #[test]
+    fn the_control_polygon_leaves_and_arrives_along_the_directions_with_short_legs() {
+        let (start, end) = (Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0));
+        let d_start = Vec2::new(0.0, 1.0);
+        let d_end = Vec2::new(1.0, 0.0);
+        let leg = 0.1;
+        let p = control_polygon(start, d_start, end, d_end, &[], leg, 6);
+        assert_eq!(p.first(), Some(&start));
+        assert_eq!(p.last(), Some(&end));
+        // The second point on the start ray, the penultimate on the end ray.
+        let second = p[1] - start;
+        assert!(second.x.abs() < 1e-12 && second.y > 0.0, "{second:?}");
+        let before_end = end - p[p.len() - 2];
+        assert!(
+            before_end.y.abs() < 1e-12 && before_end.x > 0.0,
+            "{before_end:?}"
+        );
+        assert!(p.windows(2).all(|w| (w[1] - w[0]).norm() <= leg + 1e-12));
+    }
+
+    #[test]
+    fn padding_splits_the_longest_leg_until_there_are_enough_points() {
+        let mut p = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.1, 0.0),
+            Vec2::new(1.0, 0.0),
+        ];
+        pad_to(&mut p, 5);
+        // 0.9 is split at 0.55, then the first of the two 0.45 legs at 0.325.
+        let x: Vec<f64> = p.iter().map(|q| q.x).collect();
+        let want = [0.0, 0.1, 0.325, 0.55, 1.0];
+        assert!(
+            x.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{x:?}"
+        );
+        assert!(p.windows(2).all(|w| w[1].x > w[0].x));
+    }
+}

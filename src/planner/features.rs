@@ -24,7 +24,8 @@
 //! consider multiple adjacent feature points repeatedly", Section 4, Step 5),
 //! and framed by x_left and x_right, which Eq. 7 amplifies too.
 
-use super::problem::{Side, SidePolicy};
+use super::params::SidePolicy;
+use super::problem::Side;
 use crate::geometry::hull::chain;
 use crate::geometry::offset::offset_points;
 use crate::geometry::{LineFrame, ShapeClass, Vec2, WorldShape};
@@ -222,5 +223,101 @@ pub fn extract(
         fuzzy_center,
         side,
         passing_points,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Pose2, Shape};
+
+    fn line() -> LineFrame {
+        LineFrame::new(Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)).expect("a line")
+    }
+
+    #[test]
+    fn judge_side_passes_opposite_the_fuzzy_center_and_keeps_a_side_within_the_band() {
+        let policy = SidePolicy::OppositeFuzzyCenter { hysteresis: 0.01 };
+        let above = Vec2::new(0.5, 0.05);
+        let below = Vec2::new(0.5, -0.05);
+        assert_eq!(judge_side(&line(), above, None, policy), Side::Right);
+        assert_eq!(judge_side(&line(), below, None, policy), Side::Left);
+        // Within 10 mm of the line the previous tick's side holds, either way.
+        let near = Vec2::new(0.5, 0.005);
+        assert_eq!(
+            judge_side(&line(), near, Some(Side::Left), policy),
+            Side::Left
+        );
+        assert_eq!(
+            judge_side(&line(), near, Some(Side::Right), policy),
+            Side::Right
+        );
+        let fixed = SidePolicy::Fixed { side: Side::Left };
+        assert_eq!(
+            judge_side(&line(), above, Some(Side::Right), fixed),
+            Side::Left
+        );
+    }
+
+    #[test]
+    fn the_fuzzy_center_is_the_vertex_mean_of_eq_5() {
+        let square = Shape::rectangle(0.2, 0.2).placed(&Pose2::new(Vec2::new(1.0, 2.0), 0.3));
+        let c = fuzzy_center(&square);
+        assert!((c - Vec2::new(1.0, 2.0)).norm() < 1e-12, "{c:?}");
+    }
+
+    #[test]
+    fn circle_features_are_the_rays_of_figure_2_on_the_margin_circle_of_the_passing_side() {
+        let disc = Shape::Circle { radius: 0.1 }.placed(&Pose2::new(Vec2::new(0.5, 0.02), 0.0));
+        let (margin, rays) = (0.05, 4);
+        let interval =
+            crate::planner::center::mid(&line(), &disc, margin, crate::planner::MidMethod::Exact)
+                .expect("blocks");
+        let mut scratch = Vec::new();
+        let f = extract(
+            &line(),
+            &disc,
+            margin,
+            interval,
+            Side::Right,
+            rays,
+            &mut scratch,
+        );
+        assert_eq!(f.feature_points.len(), rays);
+        for p in &f.feature_points {
+            // On the margin circle, and on the right of the line (or on it, at the ends).
+            assert!(
+                ((p - Vec2::new(0.5, 0.02)).norm() - 0.15).abs() < 1e-9,
+                "{p:?}"
+            );
+            assert!(p.y <= 1e-9, "{p:?} is on the left");
+        }
+        // O0 is the midpoint of x_left and x_right (Eq. 4).
+        assert!((f.center_point.x - (interval.0 + interval.1) / 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn polygon_passing_points_keep_the_margin_on_the_passing_side() {
+        let square = Shape::rectangle(0.2, 0.2).placed(&Pose2::new(Vec2::new(0.5, 0.0), 0.0));
+        let margin = 0.05;
+        let interval =
+            crate::planner::center::mid(&line(), &square, margin, crate::planner::MidMethod::Exact)
+                .expect("blocks");
+        let mut scratch = Vec::new();
+        let f = extract(
+            &line(),
+            &square,
+            margin,
+            interval,
+            Side::Left,
+            4,
+            &mut scratch,
+        );
+        assert!(!f.passing_points.is_empty());
+        for p in &f.passing_points {
+            let d = crate::geometry::point_shape_distance(*p, &square);
+            assert!(d >= margin - 1e-9, "{p:?} is {d} from the square");
+            assert!(p.y >= -1e-9, "{p:?} is not on the left");
+        }
     }
 }

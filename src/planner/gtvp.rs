@@ -41,13 +41,15 @@ use super::bspline::ClampedBSpline;
 use super::center::mid;
 use super::certify::{ObstacleBound, certify_all};
 use super::features::{ObstacleFeatures, extract, extract_group, fuzzy_center, judge_side};
+use super::interface::PathPlanner;
+use super::kind::PlannerKind;
 use super::outcome::{
     Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanMethod, PlanStatus, Repair,
 };
-use super::problem::{PlannerParams, PlanningProblem, Side};
+use super::params::{ParamError, PlannerParams};
+use super::problem::{PlanningProblem, Side};
 use super::validity::{Checker, problem_fault};
-use crate::geometry::distance::point_segment_distance_squared;
-use crate::geometry::{LineFrame, Vec2, WorldShape, shape_distance};
+use crate::geometry::{LineFrame, Vec2, WorldShape, closest_point, curve_distance, shape_distance};
 
 /// Samples per piece for length and curvature.
 const METRIC_SAMPLES: usize = 9;
@@ -111,6 +113,87 @@ struct Shortfall {
     clearance: f64,
 }
 
+/// What the repairs of one construction have changed so far: each unit's
+/// side and k, which units were flipped, the control points pushed (valid
+/// while the polygon keeps `pushed_len` points), and the repairs in order.
+struct RepairState {
+    sides: Vec<Side>,
+    scales: Vec<f64>,
+    flipped: Vec<bool>,
+    pushes: Vec<(usize, Vec2)>,
+    pushed_len: usize,
+    repairs: Vec<Repair>,
+}
+
+impl RepairState {
+    fn new(sides: Vec<Side>, scales: Vec<f64>) -> Self {
+        Self {
+            flipped: vec![false; sides.len()],
+            sides,
+            scales,
+            pushes: Vec::new(),
+            pushed_len: 0,
+            repairs: Vec::new(),
+        }
+    }
+
+    /// One repair per offending unit (raise k, else flip with `flip`), and
+    /// a push of the control points for an offender in no unit.
+    fn repair(
+        &mut self,
+        stage: &Stage<'_>,
+        unit_of: &[Option<usize>],
+        violators: &[usize],
+        (spline, bounds): (&ClampedBSpline, &[ObstacleBound]),
+        flip: bool,
+    ) {
+        let (problem, p) = (stage.problem, stage.params);
+        if spline.control.len() != self.pushed_len {
+            self.pushes.clear();
+        }
+        let mut repaired = vec![false; self.sides.len()];
+        for &i in violators {
+            let name = problem.obstacles[i].name.clone();
+            match unit_of[i] {
+                Some(u) if repaired[u] => {}
+                Some(u) if self.scales[u] < p.max_scale => {
+                    repaired[u] = true;
+                    self.scales[u] = (self.scales[u] * p.scale_step).min(p.max_scale);
+                    self.repairs.push(Repair::RaiseScale {
+                        obstacle: name,
+                        scale: self.scales[u],
+                    });
+                }
+                Some(u) if flip && !self.flipped[u] => {
+                    repaired[u] = true;
+                    self.flipped[u] = true;
+                    self.sides[u] = self.sides[u].opposite();
+                    self.scales[u] = p.scale;
+                    self.repairs.push(Repair::FlipSide {
+                        obstacle: name,
+                        side: self.sides[u],
+                    });
+                }
+                _ => {
+                    let moved = push_away(
+                        spline,
+                        &bounds[i],
+                        &problem.obstacles[i].shape,
+                        p.margin,
+                        &mut self.pushes,
+                    );
+                    self.pushed_len = spline.control.len();
+                    self.repairs.push(Repair::PushControlPoints {
+                        obstacle: name,
+                        points: moved,
+                        distance: p.margin - bounds[i].lower,
+                    });
+                }
+            }
+        }
+    }
+}
+
 /// What every stage of one plan reads.
 struct Stage<'a> {
     problem: &'a PlanningProblem,
@@ -135,8 +218,31 @@ pub struct GtvpPlanner {
     rng: StdRng,
 }
 
+/// GTVP through the one planner interface: [`PathPlanner::plan`] runs every
+/// stage (Algorithm 1, the side search, the guided fallback), with the margin
+/// raised by `extra_margin` (m) for a caller that finds the body it places
+/// on a path too close; [`PathPlanner::plan_ahead`] runs the construction
+/// and the side search only, quick enough to plan several instants ahead.
+impl PathPlanner for GtvpPlanner {
+    fn name(&self) -> &'static str {
+        PlannerKind::Gtvp.name()
+    }
+
+    fn plan(&mut self, problem: &PlanningProblem, extra_margin: f64) -> Plan {
+        self.plan_stages(problem, extra_margin, true)
+    }
+
+    fn fork(&self) -> Box<dyn PathPlanner> {
+        Box::new(self.clone())
+    }
+
+    fn plan_ahead(&mut self, problem: &PlanningProblem) -> Option<Plan> {
+        Some(self.plan_stages(problem, 0.0, false))
+    }
+}
+
 impl GtvpPlanner {
-    pub fn new(params: PlannerParams) -> Result<Self, String> {
+    pub fn new(params: PlannerParams) -> Result<Self, ParamError> {
         params.validate()?;
         let basis = BernsteinBasis::new(params.order, METRIC_SAMPLES);
         Ok(Self {
@@ -159,23 +265,6 @@ impl GtvpPlanner {
         self.memory.clear();
         self.previous = None;
         self.rng = StdRng::seed_from_u64(GUIDED_SEED);
-    }
-
-    /// Plan at one instant: a certified path, or an explicit refusal.
-    pub fn plan(&mut self, problem: &PlanningProblem) -> Plan {
-        self.plan_with_extra_margin(problem, 0.0)
-    }
-
-    /// Plan with the construction and the side search only, without the
-    /// guided fallback: quick enough to plan several instants ahead.
-    pub fn plan_construction(&mut self, problem: &PlanningProblem) -> Plan {
-        self.plan_stages(problem, 0.0, false)
-    }
-
-    /// Plan with the margin raised by `extra` (m) for this call: for a caller
-    /// that finds the body it places on a path too close to an obstacle.
-    pub fn plan_with_extra_margin(&mut self, problem: &PlanningProblem, extra: f64) -> Plan {
-        self.plan_stages(problem, extra, true)
     }
 
     fn plan_stages(&mut self, problem: &PlanningProblem, extra: f64, guided: bool) -> Plan {
@@ -240,9 +329,9 @@ impl GtvpPlanner {
             .map(|&i| problem.obstacles[i].name.clone())
             .collect();
         let reason = format!(
-            "no side assignment certifies (best clearance {:.1} mm, margin {:.1} mm, below it: {}) and {rest}",
-            shortfall.clearance * 1e3,
-            params.margin * 1e3,
+            "no side assignment certifies (best clearance {}, margin {}, below it: {}) and {rest}",
+            problem.units.length(shortfall.clearance),
+            problem.units.length(params.margin),
             if blocking.is_empty() {
                 "none".to_string()
             } else {
@@ -308,55 +397,24 @@ impl GtvpPlanner {
         &mut self,
         stage: &Stage<'_>,
         units: &[Unit],
-        mut sides: Vec<Side>,
-        mut scales: Vec<f64>,
+        sides: Vec<Side>,
+        scales: Vec<f64>,
         flip: bool,
         max_repairs: usize,
     ) -> Result<Candidate, Shortfall> {
         let (problem, p) = (stage.problem, stage.params);
         let n = problem.obstacles.len();
         let unit_of = unit_index(units, n);
-        let mut flipped = vec![false; units.len()];
-        let mut repairs = Vec::new();
-        let mut pushes: Vec<(usize, Vec2)> = Vec::new();
-        let mut pushed_len = 0;
+        let mut state = RepairState::new(sides, scales);
         for iteration in 0..=max_repairs {
-            // Step 4 (Extract) and Step 5 (Amplify).
-            let mut groups = self.extract_units(stage, units, &sides, &scales);
-            if iteration == 0 && !passing_inside(&groups, problem) {
+            let Some((groups, spline)) = self.compose(stage, units, &state, flip, iteration == 0)
+            else {
                 return Err(Shortfall {
                     violators: vec![],
                     clearance: f64::NEG_INFINITY,
                 });
-            }
-            groups.sort_by(|a, b| {
-                let ua = stage.line.to_line(a.features.center_point).x;
-                let ub = stage.line.to_line(b.features.center_point).x;
-                ua.total_cmp(&ub)
-            });
-            amplify_groups(&stage.line, &mut groups, 0.25 * p.leg);
-            if !flip {
-                // The search stage: neighbours on one side are passed in one sweep.
-                bridge_same_side(&stage.line, &mut groups, |u| sides[u]);
-            }
-            let mut polygon = control_polygon(
-                problem.start,
-                problem.start_direction,
-                problem.end,
-                problem.end_direction,
-                &groups,
-                p.leg,
-                p.order + 1,
-            );
-            if polygon.len() == pushed_len {
-                for (i, d) in &pushes {
-                    polygon[*i] += d;
-                }
-            } else {
-                pushes.clear();
-            }
+            };
             // Step 6 (Bezier_Function): the curve, as Bezier pieces of degree n.
-            let spline = ClampedBSpline::new(p.order, polygon);
             let pieces = spline.to_bezier_pieces();
             // Step 7: certify every obstacle.
             let bounds = certify(&pieces, problem, p);
@@ -371,12 +429,12 @@ impl GtvpPlanner {
                 };
                 return Ok(Candidate {
                     status,
-                    reports: reports(stage, units, &groups, &bounds, &sides),
-                    remember: remember(units, &sides, &scales),
+                    reports: reports(stage, units, &groups, &bounds, &state.sides),
+                    remember: remember(units, &state.sides, &state.scales),
                     groups: group_names(units, problem),
                     pieces,
                     control: spline.control,
-                    repairs,
+                    repairs: state.repairs,
                     clearance,
                 });
             }
@@ -386,51 +444,57 @@ impl GtvpPlanner {
                     clearance,
                 });
             }
-            let mut repaired = vec![false; units.len()];
-            for &i in &violators {
-                let name = problem.obstacles[i].name.clone();
-                match unit_of[i] {
-                    Some(u) if repaired[u] => {}
-                    Some(u) if scales[u] < p.max_scale => {
-                        repaired[u] = true;
-                        scales[u] = (scales[u] * p.scale_step).min(p.max_scale);
-                        repairs.push(Repair::RaiseScale {
-                            obstacle: name,
-                            scale: scales[u],
-                        });
-                    }
-                    Some(u) if flip && !flipped[u] => {
-                        repaired[u] = true;
-                        flipped[u] = true;
-                        sides[u] = sides[u].opposite();
-                        scales[u] = p.scale;
-                        repairs.push(Repair::FlipSide {
-                            obstacle: name,
-                            side: sides[u],
-                        });
-                    }
-                    _ => {
-                        let moved = push_away(
-                            &spline,
-                            &bounds[i],
-                            &problem.obstacles[i].shape,
-                            p.margin,
-                            &mut pushes,
-                        );
-                        pushed_len = spline.control.len();
-                        repairs.push(Repair::PushControlPoints {
-                            obstacle: name,
-                            points: moved,
-                            distance: p.margin - bounds[i].lower,
-                        });
-                    }
-                }
-            }
+            state.repair(stage, &unit_of, &violators, (&spline, &bounds), flip);
         }
         Err(Shortfall {
             violators: vec![],
             clearance: f64::NEG_INFINITY,
         })
+    }
+
+    /// Steps 4-5 and the composition: every unit's passing points on its
+    /// side (Extract, Amplify), chained along the line into the control
+    /// polygon with the start and end rays, and the pushes of earlier
+    /// repairs applied. `None` when, on the first try, a unit's passing
+    /// points leave the bounds.
+    fn compose(
+        &mut self,
+        stage: &Stage<'_>,
+        units: &[Unit],
+        state: &RepairState,
+        flip: bool,
+        first: bool,
+    ) -> Option<(Vec<Group>, ClampedBSpline)> {
+        let (problem, p) = (stage.problem, stage.params);
+        let mut groups = self.extract_units(stage, units, &state.sides, &state.scales);
+        if first && !passing_inside(&groups, problem) {
+            return None;
+        }
+        groups.sort_by(|a, b| {
+            let ua = stage.line.to_line(a.features.center_point).x;
+            let ub = stage.line.to_line(b.features.center_point).x;
+            ua.total_cmp(&ub)
+        });
+        amplify_groups(&stage.line, &mut groups, 0.25 * p.leg);
+        if !flip {
+            // The search stage: neighbours on one side are passed in one sweep.
+            bridge_same_side(&stage.line, &mut groups, |u| state.sides[u]);
+        }
+        let mut polygon = control_polygon(
+            problem.start,
+            problem.start_direction,
+            problem.end,
+            problem.end_direction,
+            &groups,
+            p.leg,
+            p.order + 1,
+        );
+        if polygon.len() == state.pushed_len {
+            for (i, d) in &state.pushes {
+                polygon[*i] += d;
+            }
+        }
+        Some((groups, ClampedBSpline::new(p.order, polygon)))
     }
 
     /// Step 4 (Extract, Algorithm 3) for every unit on its side.
@@ -535,8 +599,8 @@ impl GtvpPlanner {
             let checker = Checker::new(problem, wide);
             let Some((a, b)) = ray_points(problem, &checker) else {
                 last = format!(
-                    "no corridor leaves x_start along d_start and reaches x_end along d_end with {:.1} mm",
-                    wide * 1e3
+                    "no corridor leaves x_start along d_start and reaches x_end along d_end with {}",
+                    problem.units.length(wide)
                 );
                 continue;
             };
@@ -584,8 +648,8 @@ impl GtvpPlanner {
                     });
                 }
                 last = format!(
-                    "the smoothed corridor keeps {:.1} mm, below the margin",
-                    clearance * 1e3
+                    "the smoothed corridor keeps {}, below the margin",
+                    problem.units.length(clearance)
                 );
             }
         }
@@ -965,70 +1029,6 @@ fn joint_continuity(a: (Vec2, Vec2, Vec2), b: (Vec2, Vec2, Vec2), scale: f64) ->
     Continuity::G2
 }
 
-/// Largest distance from either sampled curve to the other, as polylines.
-pub fn curve_distance(a: &[Vec2], b: &[Vec2]) -> f64 {
-    one_sided(a, b).max(one_sided(b, a))
-}
-
-fn one_sided(a: &[Vec2], b: &[Vec2]) -> f64 {
-    if b.len() < 2 {
-        return a.iter().map(|p| (p - b[0]).norm()).fold(0.0, f64::max);
-    }
-    let segments = b.len() - 1;
-    let seg = |p: Vec2, k: usize| point_segment_distance_squared(p, b[k], b[k + 1]);
-    // Pass 1: consecutive points of `a` have nearby closest segments on `b`;
-    // walking from the previous one while the distance falls gives each
-    // point an upper bound (a distance to a real segment) and a start.
-    let mut j = 0usize;
-    let mut bounds: Vec<(f64, usize)> = Vec::with_capacity(a.len());
-    for p in a {
-        let mut best = seg(*p, j);
-        loop {
-            let forward = (j + 1 < segments).then(|| seg(*p, j + 1));
-            let backward = (j > 0).then(|| seg(*p, j - 1));
-            match (forward, backward) {
-                (Some(f), _) if f < best => {
-                    best = f;
-                    j += 1;
-                }
-                (_, Some(bk)) if bk < best => {
-                    best = bk;
-                    j -= 1;
-                }
-                _ => break,
-            }
-        }
-        bounds.push((best, j));
-    }
-    // Pass 2, exact: points by falling bound; a point whose bound is below
-    // the largest exact distance so far cannot raise it (nor can any later
-    // one), and a point's scan of all segments, outwards from its start,
-    // stops as soon as one is nearer than that largest distance.
-    let mut order: Vec<usize> = (0..a.len()).collect();
-    order.sort_unstable_by(|&x, &y| bounds[y].0.total_cmp(&bounds[x].0));
-    let mut worst = 0.0f64;
-    for i in order {
-        let (mut best, start) = bounds[i];
-        if best <= worst {
-            break;
-        }
-        let reach = start.max(segments - 1 - start);
-        'scan: for offset in 1..=reach {
-            for k in [start.checked_add(offset), start.checked_sub(offset)] {
-                let Some(k) = k.filter(|&k| k < segments) else {
-                    continue;
-                };
-                best = best.min(seg(a[i], k));
-                if best <= worst {
-                    break 'scan;
-                }
-            }
-        }
-        worst = worst.max(best);
-    }
-    worst.sqrt()
-}
-
 /// Move the control points that shape the closest approach away from the
 /// obstacle, by the deficit plus 5 % (first order: the curve point moves by
 /// sum N_i d_i = deficit). The first two and last two points stay, keeping
@@ -1073,39 +1073,6 @@ fn push_away(
         }
     }
     moved
-}
-
-/// The point of `shape` closest to `p` (p itself when inside).
-pub fn closest_point(p: Vec2, shape: &WorldShape) -> Vec2 {
-    match shape {
-        WorldShape::Circle { center, radius } => {
-            let d = p - center;
-            let n = d.norm();
-            if n <= *radius {
-                p
-            } else {
-                center + d * (radius / n)
-            }
-        }
-        WorldShape::Polygon { vertices, .. } => {
-            if shape.contains(p) {
-                return p;
-            }
-            let m = vertices.len();
-            let mut best = (f64::INFINITY, p);
-            for i in 0..m {
-                let (a, b) = (vertices[i], vertices[(i + 1) % m]);
-                let ab = b - a;
-                let t = ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
-                let c = a + ab * t;
-                let d = (c - p).norm();
-                if d < best.0 {
-                    best = (d, c);
-                }
-            }
-            best.1
-        }
-    }
 }
 
 fn bare_report(name: &str, shape: &WorldShape, clearance: f64) -> ObstacleReport {
@@ -1158,4 +1125,140 @@ fn reports(
             r
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    //! Algorithm 1's stages on small problems: grouping, the fast path, the
+    //! side search and the guided fallback, each judged by the shared rule.
+    use super::*;
+    use crate::geometry::{Pose2, Shape};
+    use crate::planner::Obstacle;
+    use crate::planner::validity::check_path;
+
+    const MARGIN: f64 = 0.05;
+
+    fn disc(name: &str, x: f64, y: f64, r: f64) -> Obstacle {
+        Obstacle {
+            name: name.into(),
+            shape: Shape::Circle { radius: r }.placed(&Pose2::new(Vec2::new(x, y), 0.0)),
+        }
+    }
+
+    fn problem(obstacles: Vec<Obstacle>) -> PlanningProblem {
+        PlanningProblem::new(
+            Vec2::new(0.0, 0.0),
+            0.0,
+            Vec2::new(2.0, 0.0),
+            0.0,
+            obstacles,
+        )
+    }
+
+    fn planner() -> GtvpPlanner {
+        GtvpPlanner::new(PlannerParams {
+            margin: MARGIN,
+            ..PlannerParams::default()
+        })
+        .expect("parameters")
+    }
+
+    fn stage_units(problem: &PlanningProblem) -> Vec<Vec<usize>> {
+        let params = PlannerParams {
+            margin: MARGIN,
+            ..PlannerParams::default()
+        };
+        let line = LineFrame::new(problem.start, problem.end).expect("a line");
+        let stage = Stage {
+            intervals: mid_all(&line, problem, &params),
+            problem,
+            line,
+            params: &params,
+        };
+        units_grouped(&stage)
+            .into_iter()
+            .map(|u| u.members)
+            .collect()
+    }
+
+    #[test]
+    fn obstacles_closer_than_twice_the_margin_are_passed_as_one_group() {
+        // 0.06 apart (< 0.1): one group; the third, 0.5 away, alone.
+        let near = problem(vec![
+            disc("a", 0.8, 0.0, 0.1),
+            disc("b", 1.06, 0.0, 0.1),
+            disc("c", 1.6, 0.0, 0.1),
+        ]);
+        assert_eq!(stage_units(&near), [vec![0, 1], vec![2]]);
+        // 0.2 apart: the path can pass between them.
+        let apart = problem(vec![disc("a", 0.7, 0.0, 0.1), disc("b", 1.2, 0.0, 0.1)]);
+        assert_eq!(stage_units(&apart), [vec![0], vec![1]]);
+    }
+
+    #[test]
+    fn the_fast_path_certifies_one_blocking_disc_as_the_paper_builds_it() {
+        let p = problem(vec![disc("a", 1.0, 0.02, 0.15)]);
+        let plan = planner().plan(&p, 0.0);
+        assert_eq!(plan.method, PlanMethod::Gtvp);
+        assert!(plan.is_feasible(), "{:?}", plan.infeasible);
+        assert!(plan.metrics.certified_clearance >= MARGIN);
+        assert!(check_path(&plan.pieces, &p, MARGIN).is_valid());
+        // Judge_Side: C above the line, so the path passes below it.
+        assert_eq!(plan.obstacles[0].side, Some(Side::Right));
+    }
+
+    #[test]
+    fn a_raised_margin_refines_on_the_remembered_sides_and_never_searches() {
+        let p = problem(vec![disc("a", 1.0, 0.02, 0.15)]);
+        let mut gtvp = planner();
+        let side = gtvp.plan(&p, 0.0).obstacles[0].side;
+        let raised = gtvp.plan(&p, 0.02);
+        assert!(raised.margin > MARGIN + 0.019);
+        assert!(raised.is_feasible(), "{:?}", raised.infeasible);
+        assert_eq!(raised.obstacles[0].side, side);
+        assert!(raised.metrics.certified_clearance >= raised.margin);
+    }
+
+    #[test]
+    fn a_wall_across_the_line_is_refused_with_the_blocking_obstacles_named() {
+        // Discs from y = -1.5 to 1.5, closer than the margin to each other and past the bounds.
+        let wall: Vec<Obstacle> = (0..16)
+            .map(|i| disc(&format!("w{i}"), 1.0, -1.5 + 0.2 * i as f64, 0.11))
+            .collect();
+        let p = problem(wall);
+        let plan = planner().plan(&p, 0.0);
+        assert!(!plan.is_feasible());
+        let why = plan.infeasible.expect("a reason");
+        assert!(!why.blocking.is_empty(), "{}", why.reason);
+        assert!(
+            why.reason.contains("no side assignment certifies"),
+            "{}",
+            why.reason
+        );
+    }
+
+    #[test]
+    fn the_construction_threads_the_gap_between_two_walls() {
+        // Two walls with a gap of 0.16 (the margin needs 0.10) off the line.
+        let mut obstacles: Vec<Obstacle> = (0..8)
+            .map(|i| disc(&format!("lo{i}"), 1.0, -1.45 + 0.2 * i as f64, 0.11))
+            .collect();
+        obstacles.extend((0..8).map(|i| disc(&format!("hi{i}"), 1.0, 0.3 + 0.2 * i as f64, 0.11)));
+        let p = problem(obstacles);
+        let plan = planner().plan(&p, 0.0);
+        assert!(plan.is_feasible(), "{:?}", plan.infeasible);
+        assert!(check_path(&plan.pieces, &p, MARGIN).is_valid());
+        assert_eq!(plan.method, PlanMethod::Gtvp);
+        // Where it crosses the walls the path is inside the gap, a margin from either side.
+        let crossing = plan
+            .pieces
+            .iter()
+            .flat_map(|b| (0..=64).map(move |i| b.eval(i as f64 / 64.0)))
+            .min_by(|a, b| (a.x - 1.0).abs().total_cmp(&(b.x - 1.0).abs()))
+            .expect("a path");
+        assert!(
+            (0.06 + MARGIN..=0.19 - MARGIN).contains(&crossing.y),
+            "{crossing:?}"
+        );
+    }
 }

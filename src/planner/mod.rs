@@ -10,7 +10,7 @@
 //! | Step 4: Algorithm 3, Extract: E_i, C (Eq. 5, 27), Judge_Side | [`features`] |
 //! | Step 5: Amplify: K = O0 + k (E - O0) (Eqs. 6-10, 28) | [`amplify`] |
 //! | Step 6: Bezier_Function (Eqs. 11-26) | [`bezier`], composed by [`bspline`] |
-//! | Step 7: output, certified | [`certify`], [`GtvpPlanner::plan`] |
+//! | Step 7: output, certified | [`certify`], [`PathPlanner::plan`] for [`GtvpPlanner`] |
 //!
 //! # What the paper leaves vague or misprints, and what is done here
 //! * **Margin.** The paper avoids the obstacle itself and hopes the scale k
@@ -58,28 +58,36 @@
 //!
 //! # Beside GTVP
 //! [`interface`] is the one trait every planner implements (the simulation
-//! and the comparison know planners only through it); [`validity`] is the
-//! one rule every path is judged by; [`baseline`] holds the sampling planners
-//! of the paper's comparison (RRT, RRT-Connect, RRT*).
+//! and the comparison know planners only through it); [`kind`] is the one
+//! list of planner names, and `build` the one place that constructs a
+//! planner by kind; [`params`] defines every tunable parameter once, with its
+//! range; [`validity`] is the one rule every path is judged by; [`baseline`]
+//! holds the sampling planners of the paper's comparison (RRT, RRT-Connect,
+//! RRT*).
 
 pub mod amplify;
 pub mod baseline;
 pub mod bezier;
 pub mod bspline;
+mod build;
 pub mod center;
 pub mod certify;
 pub mod features;
 pub mod gtvp;
 pub mod interface;
+pub mod kind;
 pub mod outcome;
+pub mod params;
 pub mod problem;
 pub mod validity;
 
 pub use baseline::BaselineParams;
 pub use bezier::Bezier;
 pub use gtvp::GtvpPlanner;
-pub use interface::{PathPlanner, PlannerKind};
+pub use interface::PathPlanner;
+pub use kind::PlannerKind;
 pub use outcome::{
     Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanMethod, PlanStatus, Repair,
 };
-pub use problem::{Bounds, MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy};
+pub use params::{MidMethod, ParamError, PlannerParams, Range, SidePolicy};
+pub use problem::{Bounds, Obstacle, PlanningProblem, Side, shapes};

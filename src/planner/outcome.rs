@@ -18,6 +18,17 @@ pub enum PlanStatus {
     Infeasible,
 }
 
+impl PlanStatus {
+    /// The name in plan JSON, traces and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlanStatus::Certified => "certified",
+            PlanStatus::Repaired => "repaired",
+            PlanStatus::Infeasible => "infeasible",
+        }
+    }
+}
+
 /// How the path was made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]

@@ -15,7 +15,7 @@ use super::certify::certify_all;
 use super::outcome::Infeasibility;
 use super::problem::{Bounds, PlanningProblem};
 use crate::geometry::{
-    Vec2, WorldShape, point_segment_distance, point_shape_distance, segment_shape_distance,
+    Units, Vec2, WorldShape, point_segment_distance, point_shape_distance, segment_shape_distance,
 };
 
 /// End points may miss x_start and x_end by this much (m): rounding only.
@@ -34,6 +34,8 @@ pub struct PathCheck {
     /// The path starts at x_start and ends at x_end.
     pub connects: bool,
     pub margin: f64,
+    /// The units [`Self::fault`] speaks.
+    pub units: Units,
 }
 
 impl PathCheck {
@@ -49,9 +51,9 @@ impl PathCheck {
             Some("the path leaves the workspace bounds".into())
         } else if self.clearance < self.margin {
             Some(format!(
-                "centre-line clearance {:.1} mm is below the margin {:.1} mm",
-                self.clearance * 1e3,
-                self.margin * 1e3
+                "centre-line clearance {} is below the margin {}",
+                self.units.length(self.clearance),
+                self.units.length(self.margin)
             ))
         } else {
             None
@@ -67,6 +69,7 @@ pub fn check_path(pieces: &[Bezier], problem: &PlanningProblem, margin: f64) -> 
             inside_bounds: false,
             connects: false,
             margin,
+            units: problem.units,
         };
     };
     let chained = pieces
@@ -93,6 +96,7 @@ pub fn check_path(pieces: &[Bezier], problem: &PlanningProblem, margin: f64) -> 
         inside_bounds,
         connects,
         margin,
+        units: problem.units,
     }
 }
 
@@ -191,5 +195,88 @@ impl<'a> Checker<'a> {
                 point_segment_distance(*c, a, b) - r >= self.margin
                     || segment_shape_distance(a, b, s) >= self.margin
             })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Pose2, Shape};
+    use crate::planner::problem::Obstacle;
+
+    fn problem(obstacles: Vec<Obstacle>) -> PlanningProblem {
+        PlanningProblem::new(
+            Vec2::new(0.0, 0.0),
+            0.0,
+            Vec2::new(1.0, 0.0),
+            0.0,
+            obstacles,
+        )
+    }
+
+    fn disc(x: f64, y: f64, r: f64) -> Obstacle {
+        Obstacle {
+            name: "disc".into(),
+            shape: Shape::Circle { radius: r }.placed(&Pose2::new(Vec2::new(x, y), 0.0)),
+        }
+    }
+
+    fn straight() -> Vec<Bezier> {
+        vec![Bezier::new(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)])]
+    }
+
+    #[test]
+    fn a_straight_path_is_judged_by_its_exact_clearance_against_the_margin() {
+        // Surface 0.1 from the line: valid at margin 0.09, not at 0.11.
+        let p = problem(vec![disc(0.5, 0.2, 0.1)]);
+        let ok = check_path(&straight(), &p, 0.09);
+        assert!(ok.is_valid(), "{:?}", ok.fault());
+        assert!((ok.clearance - 0.1).abs() < 1e-4, "{}", ok.clearance);
+        let short = check_path(&straight(), &p, 0.11);
+        assert!(!short.is_valid());
+        assert!(
+            short
+                .fault()
+                .is_some_and(|f| f.contains("below the margin"))
+        );
+    }
+
+    #[test]
+    fn a_path_that_misses_an_end_or_leaves_the_bounds_is_invalid() {
+        let p = problem(vec![]);
+        let short = vec![Bezier::new(vec![Vec2::new(0.0, 0.0), Vec2::new(0.9, 0.0)])];
+        assert!(!check_path(&short, &p, 0.01).connects);
+        let wide = vec![Bezier::new(vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.5, 5.0),
+            Vec2::new(1.0, 0.0),
+        ])];
+        let check = check_path(&wide, &p, 0.01);
+        assert!(check.connects && !check.inside_bounds);
+        assert!(!check_path(&[], &p, 0.01).is_valid());
+    }
+
+    #[test]
+    fn problems_that_no_path_solves_are_refused_before_any_search() {
+        assert!(problem_fault(&problem(vec![]), 0.05).is_none());
+        let at_start = problem_fault(&problem(vec![disc(0.03, 0.0, 0.01)]), 0.05).expect("refused");
+        assert_eq!(at_start.blocking, ["disc"]);
+        assert!(at_start.reason.contains("x_start is within the margin"));
+        let mut same = problem(vec![]);
+        same.end = same.start;
+        assert!(problem_fault(&same, 0.05).is_some_and(|i| i.reason.contains("coincide")));
+        let mut nan = problem(vec![]);
+        nan.end.x = f64::NAN;
+        assert!(problem_fault(&nan, 0.05).is_some_and(|i| i.reason.contains("not finite")));
+    }
+
+    #[test]
+    fn the_checker_answers_point_and_segment_queries_exactly() {
+        let p = problem(vec![disc(0.5, 0.0, 0.1)]);
+        let c = Checker::new(&p, 0.05);
+        assert!(c.point_free(Vec2::new(0.5, 0.16), 0.05));
+        assert!(!c.point_free(Vec2::new(0.5, 0.14), 0.05));
+        assert!(c.segment_free(Vec2::new(0.0, 0.2), Vec2::new(1.0, 0.2)));
+        assert!(!c.segment_free(Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)));
     }
 }

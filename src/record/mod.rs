@@ -1,5 +1,5 @@
 //! Streams a run to Rerun: the world (obstacles, robot, path, feature points),
-//! clearance and contacts, on the `sim_time` (seconds) and `tick` timelines.
+//! clearance and contacts, on the `sim_time` (seconds) and `step` (physics step) timelines.
 //!
 //! The recorder is an [`Observer`] of the run: it reads each step and changes
 //! nothing, so a run gives the same summary with and without recording.
@@ -16,8 +16,9 @@ use std::path::PathBuf;
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
 use crate::geometry::Vec2;
-use crate::planner::{PlanStatus, PlannerKind};
+use crate::planner::{ObstacleReport, Plan, PlanStatus, PlannerKind};
 use crate::scene::Scene;
+use crate::sim::controller::ReplanReport;
 use crate::sim::run::{Observer, StepView};
 
 /// Where the recording goes.
@@ -68,21 +69,21 @@ fn p3(p: Vec2, z: f64) -> [f32; 3] {
 #[derive(Default)]
 struct Columns {
     times: Vec<f64>,
-    ticks: Vec<i64>,
+    steps: Vec<i64>,
     values: Vec<f64>,
 }
 
 impl Columns {
-    fn push(&mut self, t: f64, tick: i64, v: f64) {
+    fn push(&mut self, t: f64, step: i64, v: f64) {
         self.times.push(t);
-        self.ticks.push(tick);
+        self.steps.push(step);
         self.values.push(v);
     }
 }
 
 pub struct Recorder {
     rec: RecordingStream,
-    to_units: f64,
+    per_metre: f64,
     heights: Vec<f64>,
     clearance_min: Columns,
     clearance_nodes: Vec<Columns>,
@@ -113,7 +114,7 @@ impl Recorder {
         };
         let mut r = Self {
             rec,
-            to_units: scene.units.from_si(),
+            per_metre: scene.units.from_si(),
             heights: scene.obstacles.iter().map(|o| o.height).collect(),
             clearance_min: Columns::default(),
             clearance_nodes: Vec::new(),
@@ -202,7 +203,7 @@ impl Recorder {
                 path,
                 [
                     rerun::TimeColumn::new_duration_secs("sim_time", c.times.iter().copied()),
-                    rerun::TimeColumn::new_sequence("tick", c.ticks.iter().copied()),
+                    rerun::TimeColumn::new_sequence("step", c.steps.iter().copied()),
                 ],
                 rerun::Scalars::new(c.values.iter().copied()).columns_of_unit_batches()?,
             )
@@ -221,17 +222,35 @@ impl Recorder {
             .map_err(|e| err("cannot flush the recording", e))
     }
 
+    /// One step: the per-step series, contacts, and at replan ticks the
+    /// plan's scalars and log, the obstacles, the path and the robot.
     fn step(&mut self, v: &StepView<'_>) -> rerun::RecordingStreamResult<()> {
-        let k = self.to_units;
-        let (t, tick) = (v.t, v.step as i64);
+        self.buffer_series(v);
+        self.log_contacts(v)?;
+        let Some(replan) = v.replan else {
+            return Ok(());
+        };
+        self.rec.set_duration_secs("sim_time", v.t);
+        self.rec.set_time_sequence("step", v.step as i64);
+        self.log_plan(v.t, replan)?;
+        self.log_obstacles(v, &replan.plan)?;
+        self.log_path(v, &replan.plan)?;
+        self.log_robot(v)
+    }
+
+    /// Clearance per key node and tracking error, sent as columns at the end.
+    fn buffer_series(&mut self, v: &StepView<'_>) {
+        let per_metre = self.per_metre;
+        let (t, step) = (v.t, v.step as i64);
         let m = v.measurement;
-        self.clearance_min.push(t, tick, m.min_clearance * k);
+        self.clearance_min
+            .push(t, step, m.min_clearance * per_metre);
         if self.clearance_nodes.len() < m.node_clearance.len() {
             self.clearance_nodes
                 .resize_with(m.node_clearance.len(), Columns::default);
         }
         for (c, d) in self.clearance_nodes.iter_mut().zip(&m.node_clearance) {
-            c.push(t, tick, d * k);
+            c.push(t, step, d * per_metre);
         }
         let tracking = v
             .targets
@@ -240,12 +259,17 @@ impl Recorder {
             .skip(1)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        self.tracking.push(t, tick, tracking);
+        self.tracking.push(t, step, tracking);
+    }
 
+    /// Contact points and normals while there are contacts (and once more
+    /// after, to clear them).
+    fn log_contacts(&mut self, v: &StepView<'_>) -> rerun::RecordingStreamResult<()> {
+        let m = v.measurement;
         let contacts = !m.contact_points.is_empty();
         if contacts || self.had_contacts {
-            self.rec.set_duration_secs("sim_time", t);
-            self.rec.set_time_sequence("tick", tick);
+            self.rec.set_duration_secs("sim_time", v.t);
+            self.rec.set_time_sequence("step", v.step as i64);
             let points: Vec<[f32; 3]> = m.contact_points.iter().map(|(p, _)| p3(*p, 0.0)).collect();
             let normals: Vec<[f32; 3]> = m
                 .contact_points
@@ -262,12 +286,12 @@ impl Recorder {
             )?;
         }
         self.had_contacts = contacts;
+        Ok(())
+    }
 
-        let Some(replan) = v.replan else {
-            return Ok(());
-        };
-        self.rec.set_duration_secs("sim_time", t);
-        self.rec.set_time_sequence("tick", tick);
+    /// Plan time, the path's smallest radius, and a log entry for a plan
+    /// that was repaired or refused.
+    fn log_plan(&mut self, t: f64, replan: &ReplanReport) -> rerun::RecordingStreamResult<()> {
         let plan = &replan.plan;
         self.rec.log(
             "plots/plan_time_us",
@@ -276,7 +300,7 @@ impl Recorder {
         if plan.status != PlanStatus::Infeasible && plan.metrics.min_radius.is_finite() {
             self.rec.log(
                 "plots/min_radius",
-                &rerun::Scalars::new([plan.metrics.min_radius * k]),
+                &rerun::Scalars::new([plan.metrics.min_radius * self.per_metre]),
             )?;
         }
         if plan.status != PlanStatus::Certified {
@@ -292,10 +316,13 @@ impl Recorder {
             self.rec
                 .log("planner", &rerun::TextLog::new(text).with_level(level))?;
         }
+        Ok(())
+    }
 
-        // Obstacles as wireframe prisms at their current poses, with the GTVP
-        // points when the plan has them (a sampling planner's plan does not).
-        for (i, o) in v.scene.obstacles_at(t).iter().enumerate() {
+    /// Obstacles as wireframe prisms at their current poses, with the GTVP
+    /// points when the plan has them (a sampling planner's plan does not).
+    fn log_obstacles(&mut self, v: &StepView<'_>, plan: &Plan) -> rerun::RecordingStreamResult<()> {
+        for (i, o) in v.scene.obstacles_at(v.t).iter().enumerate() {
             let h = self.heights.get(i).copied().unwrap_or(0.1) / 2.0;
             let ring = o.shape.outline(48);
             let bottom: Vec<[f32; 3]> = ring.iter().map(|p| p3(*p, -h)).collect();
@@ -312,31 +339,44 @@ impl Recorder {
                     .with_colors([c])
                     .with_radii([0.002]),
             )?;
-            let Some(report) = plan.obstacles.iter().find(|r| r.name == o.name) else {
-                continue;
-            };
-            let points = [
-                ("feature_points", report.feature_points.clone(), 0.006),
-                ("amplified_points", report.amplified_points.clone(), 0.008),
-                ("fuzzy_center", vec![report.fuzzy_center], 0.01),
-                (
-                    "center_point",
-                    report.center_point.into_iter().collect(),
-                    0.01,
-                ),
-            ];
-            for (name, v, radius) in points {
-                let v: Vec<[f32; 3]> = v.iter().map(|p| p3(*p, 0.0)).collect();
-                self.rec.log(
-                    format!("{path}/{name}"),
-                    &rerun::Points3D::new(v)
-                        .with_colors([c])
-                        .with_radii([radius]),
-                )?;
+            if let Some(report) = plan.obstacles.iter().find(|r| r.name == o.name) {
+                self.log_gtvp_points(&path, c, report)?;
             }
         }
+        Ok(())
+    }
 
-        // The path the body follows, and the latest plan's control polygon.
+    /// GTVP's E_i, K_i, C and O0 of one obstacle.
+    fn log_gtvp_points(
+        &mut self,
+        path: &str,
+        c: rerun::Color,
+        report: &ObstacleReport,
+    ) -> rerun::RecordingStreamResult<()> {
+        let points = [
+            ("feature_points", report.feature_points.clone(), 0.006),
+            ("amplified_points", report.amplified_points.clone(), 0.008),
+            ("fuzzy_center", vec![report.fuzzy_center], 0.01),
+            (
+                "center_point",
+                report.center_point.into_iter().collect(),
+                0.01,
+            ),
+        ];
+        for (name, v, radius) in points {
+            let v: Vec<[f32; 3]> = v.iter().map(|p| p3(*p, 0.0)).collect();
+            self.rec.log(
+                format!("{path}/{name}"),
+                &rerun::Points3D::new(v)
+                    .with_colors([c])
+                    .with_radii([radius]),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The path the body follows, and the latest plan's control polygon.
+    fn log_path(&mut self, v: &StepView<'_>, plan: &Plan) -> rerun::RecordingStreamResult<()> {
         let curve: Vec<[f32; 3]> = v
             .controller
             .pieces()
@@ -359,9 +399,13 @@ impl Recorder {
         self.rec.log(
             "world/path/control_polygon",
             &rerun::LineStrips3D::new([polygon]).with_radii([0.001]),
-        )?;
+        )
+    }
 
-        // The robot: each link a capsule between its simulated joint centres.
+    /// The robot: each link a capsule between its simulated joint centres,
+    /// and the key nodes d1..dN+1.
+    fn log_robot(&mut self, v: &StepView<'_>) -> rerun::RecordingStreamResult<()> {
+        let m = v.measurement;
         for (link, (a, b)) in v.world.links.iter().zip(&m.link_axes) {
             self.rec.log(
                 format!("world/robot/{}", link.name),
@@ -383,8 +427,7 @@ impl Recorder {
             &rerun::Points3D::new(nodes)
                 .with_labels(labels)
                 .with_radii([0.008]),
-        )?;
-        Ok(())
+        )
     }
 }
 

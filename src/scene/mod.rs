@@ -9,19 +9,21 @@
 pub mod error;
 pub mod file;
 pub mod motion;
+pub mod setup;
 
 use std::path::{Path, PathBuf};
 
 pub use error::SceneError;
-use file::{ObstacleDef, PlannerDef, SceneFile, ShapeDef};
+use file::{ObstacleDef, PlannerDef, RobotDef, SceneFile, ShapeDef, TaskDef};
 pub use motion::{Expression, MotionLaw};
+pub use setup::{Setup, SetupError};
 use toml::Spanned;
 
+pub use crate::geometry::Units;
 use crate::geometry::{Pose2, Shape, ShapeClass, Vec2};
 use crate::planner::{
-    Bounds, MidMethod, Obstacle, PlannerParams, PlanningProblem, Side, SidePolicy,
+    Bounds, MidMethod, Obstacle, PlannerParams, PlanningProblem, Range, Side, SidePolicy,
 };
-use crate::robot::SnakeModel;
 
 /// Largest coordinate or length a scene may give (m): beyond it the
 /// workspace is not a manipulator's, and it keeps the work of a plan bounded.
@@ -32,35 +34,6 @@ pub const MAX_OBSTACLES: usize = 1000;
 /// Most polygon vertices over all of a scene's obstacles (a circle counts
 /// one): the planner's work per plan grows with them.
 pub const MAX_VERTICES: usize = 4096;
-
-/// The unit lengths are written in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Units {
-    Millimetres,
-    Metres,
-}
-
-impl Units {
-    /// Metres per scene unit.
-    pub fn to_si(self) -> f64 {
-        match self {
-            Units::Millimetres => 1e-3,
-            Units::Metres => 1.0,
-        }
-    }
-
-    /// Scene units per metre.
-    pub fn from_si(self) -> f64 {
-        1.0 / self.to_si()
-    }
-
-    pub fn symbol(self) -> &'static str {
-        match self {
-            Units::Millimetres => "mm",
-            Units::Metres => "m",
-        }
-    }
-}
 
 /// The task, in SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -87,20 +60,6 @@ pub struct SceneObstacle {
     pub height: f64,
 }
 
-/// Planner settings from the scene, applied over the defaults.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct PlannerSettings {
-    pub scale: Option<f64>,
-    pub order: Option<usize>,
-    pub margin: Option<f64>,
-    pub leg: Option<f64>,
-    pub circle_rays: Option<usize>,
-    pub max_repairs: Option<usize>,
-    pub max_scale: Option<f64>,
-    pub side_policy: Option<SidePolicy>,
-    pub mid: Option<MidMethod>,
-}
-
 /// A loaded scene, in SI.
 #[derive(Debug, Clone)]
 pub struct Scene {
@@ -114,7 +73,11 @@ pub struct Scene {
     pub task: Task,
     /// Resolved path of the robot's URDF.
     pub robot_urdf: PathBuf,
-    pub planner: PlannerSettings,
+    /// The scene's `[planner]` settings over the defaults; the margin and
+    /// the minimum radius come from the robot ([`Setup`]).
+    pub planner: PlannerParams,
+    /// A margin the scene fixes, instead of the one derived from the robot.
+    pub margin: Option<f64>,
     pub obstacles: Vec<SceneObstacle>,
 }
 
@@ -241,8 +204,8 @@ impl Scene {
     /// The pose of one obstacle at `t` (SI).
     pub fn pose_at(&self, o: &SceneObstacle, t: f64) -> Pose2 {
         let (x, y, theta) = o.motion.eval(t);
-        let s = self.units.to_si();
-        Pose2::new(Vec2::new(x * s, y * s), theta)
+        let to_si = self.units.to_si();
+        Pose2::new(Vec2::new(x * to_si, y * to_si), theta)
     }
 
     /// The planning problem at time `t`.
@@ -255,46 +218,7 @@ impl Scene {
             self.obstacles_at(t),
         )
         .with_bounds(self.task.bounds)
-    }
-
-    /// Planner parameters for `robot`: its link radius, chord allowance and
-    /// minimum radius in [`Self::planner_params`].
-    pub fn planner_params_for(&self, robot: &SnakeModel) -> PlannerParams {
-        self.planner_params(
-            robot.link_radius(),
-            robot.chord_allowance(),
-            robot.min_radius(),
-        )
-    }
-
-    /// Planner parameters: the scene's settings over the defaults, with the
-    /// centre-line margin `safety_distance + link_radius + chord_allowance`
-    /// unless the scene overrides it, and the robot's minimum radius.
-    pub fn planner_params(
-        &self,
-        link_radius: f64,
-        chord_allowance: f64,
-        min_radius: f64,
-    ) -> PlannerParams {
-        let d = PlannerParams::default();
-        let s = &self.planner;
-        PlannerParams {
-            scale: s.scale.unwrap_or(d.scale),
-            order: s.order.unwrap_or(d.order),
-            margin: s
-                .margin
-                .unwrap_or(self.task.safety_distance + link_radius + chord_allowance),
-            min_radius,
-            side_policy: s.side_policy.unwrap_or(d.side_policy),
-            mid: s.mid.unwrap_or(d.mid),
-            circle_rays: s.circle_rays.unwrap_or(d.circle_rays),
-            leg: s.leg.unwrap_or(d.leg),
-            max_repairs: s.max_repairs.unwrap_or(d.max_repairs),
-            max_scale: s
-                .max_scale
-                .unwrap_or(d.max_scale.max(s.scale.unwrap_or(d.scale))),
-            ..d
-        }
+        .with_units(self.units)
     }
 }
 
@@ -334,21 +258,30 @@ impl Loader<'_> {
     }
 
     /// [`MAX_LENGTH`] in the scene's units, for messages.
-    fn max_length(&self, s: f64) -> String {
-        let unit = if s == 1.0 { "m" } else { "mm" };
-        format!("{} {unit}", MAX_LENGTH / s)
+    fn max_length(&self, to_si: f64) -> String {
+        let unit = if to_si == 1.0 { "m" } else { "mm" };
+        format!("{} {unit}", MAX_LENGTH / to_si)
     }
 
     /// A positive length in scene units, at most [`MAX_LENGTH`], in metres.
-    fn length(&self, v: &Spanned<f64>, item: &str, field: &str, s: f64) -> Result<f64, SceneError> {
+    fn length(
+        &self,
+        v: &Spanned<f64>,
+        item: &str,
+        field: &str,
+        to_si: f64,
+    ) -> Result<f64, SceneError> {
         let x = self.positive(v, item, field)?;
-        if x * s > MAX_LENGTH {
+        if x * to_si > MAX_LENGTH {
             return Err(self
-                .err(v.span(), format!("must be at most {}", self.max_length(s)))
+                .err(
+                    v.span(),
+                    format!("must be at most {}", self.max_length(to_si)),
+                )
                 .item(item)
                 .field(field));
         }
-        Ok(x * s)
+        Ok(x * to_si)
     }
 
     fn point(
@@ -356,7 +289,7 @@ impl Loader<'_> {
         v: &Spanned<[f64; 2]>,
         item: &str,
         field: &str,
-        s: f64,
+        to_si: f64,
     ) -> Result<Vec2, SceneError> {
         let [x, y] = *v.get_ref();
         if !(x.is_finite() && y.is_finite()) {
@@ -365,15 +298,20 @@ impl Loader<'_> {
                 .item(item)
                 .field(field));
         }
-        if x.abs() * s > MAX_LENGTH || y.abs() * s > MAX_LENGTH {
+        if x.abs() * to_si > MAX_LENGTH || y.abs() * to_si > MAX_LENGTH {
             return Err(self
-                .err(v.span(), format!("must be within ±{}", self.max_length(s)))
+                .err(
+                    v.span(),
+                    format!("must be within ±{}", self.max_length(to_si)),
+                )
                 .item(item)
                 .field(field));
         }
-        Ok(Vec2::new(x * s, y * s))
+        Ok(Vec2::new(x * to_si, y * to_si))
     }
 
+    /// The file's tables in SI, each checked: units and timing, the task,
+    /// the robot's URDF, the planner settings, the obstacles.
     fn convert(&self, raw: SceneFile) -> Result<Scene, SceneError> {
         let units = match raw.units.get_ref().as_str() {
             "mm" => Units::Millimetres,
@@ -387,19 +325,50 @@ impl Loader<'_> {
                     .field("units"));
             }
         };
-        let s = units.to_si();
+        let to_si = units.to_si();
         let duration = self.positive(&raw.duration, "scene", "duration")?;
         let replan_period = self.positive(&raw.replan_period, "scene", "replan_period")?;
         let dt = self.positive(&raw.dt, "scene", "dt")?;
+        let task = self.task(raw.task.get_ref(), to_si)?;
+        let robot_urdf = self.robot_urdf(raw.robot.get_ref())?;
+        let (planner, margin) = match &raw.planner {
+            Some(p) => self.planner(p.get_ref(), to_si)?,
+            None => (PlannerParams::default(), None),
+        };
+        let obstacles = self.obstacles(&raw.obstacles, to_si, duration)?;
+        let name = raw.name.clone().unwrap_or_else(|| {
+            self.path
+                .file_stem()
+                .and_then(|x| x.to_str())
+                .unwrap_or("scene")
+                .to_string()
+        });
+        Ok(Scene {
+            name,
+            path: self.path.to_path_buf(),
+            description: raw.description,
+            units,
+            duration,
+            replan_period,
+            dt,
+            task,
+            robot_urdf,
+            planner,
+            margin,
+            obstacles,
+        })
+    }
 
-        let t = raw.task.get_ref();
+    /// `[task]`: x_start, x_end with their directions, the safety distance,
+    /// the deploy speed and the workspace bounds.
+    fn task(&self, t: &TaskDef, to_si: f64) -> Result<Task, SceneError> {
         let item = "[task]";
         let mut task = Task {
-            start: self.point(&t.start, item, "start", s)?,
+            start: self.point(&t.start, item, "start", to_si)?,
             start_direction: self
                 .finite(&t.start_direction, item, "start_direction")?
                 .to_radians(),
-            end: self.point(&t.end, item, "end", s)?,
+            end: self.point(&t.end, item, "end", to_si)?,
             end_direction: self
                 .finite(&t.end_direction, item, "end_direction")?
                 .to_radians(),
@@ -411,10 +380,10 @@ impl Loader<'_> {
                         .item(item)
                         .field("safety_distance"));
                 }
-                v * s
+                v * to_si
             },
             deploy_speed: match &t.deploy_speed {
-                Some(v) => self.length(v, item, "deploy_speed", s)?,
+                Some(v) => self.length(v, item, "deploy_speed", to_si)?,
                 None => 0.2,
             },
             bounds: Bounds::around(Vec2::zeros(), Vec2::zeros()),
@@ -430,13 +399,13 @@ impl Loader<'_> {
             Some(b) => {
                 let [lo, hi] = *b.get_ref();
                 let bounds = Bounds {
-                    min: Vec2::new(lo[0], lo[1]) * s,
-                    max: Vec2::new(hi[0], hi[1]) * s,
+                    min: Vec2::new(lo[0], lo[1]) * to_si,
+                    max: Vec2::new(hi[0], hi[1]) * to_si,
                 };
                 let finite = lo
                     .iter()
                     .chain(&hi)
-                    .all(|v| v.is_finite() && v.abs() * s <= MAX_LENGTH);
+                    .all(|v| v.is_finite() && v.abs() * to_si <= MAX_LENGTH);
                 let ordered = bounds.min.x < bounds.max.x && bounds.min.y < bounds.max.y;
                 if !(finite && ordered) {
                     return Err(self
@@ -444,7 +413,7 @@ impl Loader<'_> {
                             b.span(),
                             format!(
                                 "must be [[x_min, y_min], [x_max, y_max]] with min < max, within ±{}",
-                                self.max_length(s)
+                                self.max_length(to_si)
                             ),
                         )
                         .item(item)
@@ -460,37 +429,47 @@ impl Loader<'_> {
             }
         };
 
-        let urdf = raw.robot.get_ref().urdf.get_ref();
+        Ok(task)
+    }
+
+    /// `[robot]`: the URDF, relative to the scene file.
+    fn robot_urdf(&self, robot: &RobotDef) -> Result<PathBuf, SceneError> {
+        let urdf = robot.urdf.get_ref();
         let base = self.path.parent().unwrap_or(Path::new("."));
         let robot_urdf = base.join(urdf);
         if !robot_urdf.is_file() {
             return Err(self
                 .err(
-                    raw.robot.get_ref().urdf.span(),
+                    robot.urdf.span(),
                     format!("no URDF at {}", robot_urdf.display()),
                 )
                 .item("[robot]")
                 .field("urdf"));
         }
 
-        let planner = match &raw.planner {
-            Some(p) => self.planner(p.get_ref(), s)?,
-            None => PlannerSettings::default(),
-        };
+        Ok(robot_urdf)
+    }
 
-        if raw.obstacles.len() > MAX_OBSTACLES {
+    /// `[[obstacles]]`: each converted, names unique, the counts bounded.
+    fn obstacles(
+        &self,
+        defs: &[Spanned<ObstacleDef>],
+        to_si: f64,
+        duration: f64,
+    ) -> Result<Vec<SceneObstacle>, SceneError> {
+        if defs.len() > MAX_OBSTACLES {
             return Err(SceneError::new(
                 self.path,
                 format!(
                     "{} obstacles: a scene may have at most {MAX_OBSTACLES}",
-                    raw.obstacles.len()
+                    defs.len()
                 ),
             )
             .field("obstacles"));
         }
-        let mut obstacles: Vec<SceneObstacle> = Vec::with_capacity(raw.obstacles.len());
-        for o in &raw.obstacles {
-            let ob = self.obstacle(o, s, duration)?;
+        let mut obstacles: Vec<SceneObstacle> = Vec::with_capacity(defs.len());
+        for o in defs {
+            let ob = self.obstacle(o, to_si, duration)?;
             if obstacles.iter().any(|x| x.name == ob.name) {
                 return Err(self
                     .err(o.get_ref().name.span(), "another obstacle has this name")
@@ -514,108 +493,104 @@ impl Loader<'_> {
             )
             .field("obstacles"));
         }
-        let name = raw.name.clone().unwrap_or_else(|| {
-            self.path
-                .file_stem()
-                .and_then(|x| x.to_str())
-                .unwrap_or("scene")
-                .to_string()
-        });
-        Ok(Scene {
-            name,
-            path: self.path.to_path_buf(),
-            description: raw.description,
-            units,
-            duration,
-            replan_period,
-            dt,
-            task,
-            robot_urdf,
-            planner,
-            obstacles,
-        })
+        Ok(obstacles)
     }
 
-    fn planner(&self, p: &PlannerDef, s: f64) -> Result<PlannerSettings, SceneError> {
+    /// The `[planner]` table over the defaults, each value checked against
+    /// its range in [`PlannerParams`], and the margin if the scene fixes it.
+    fn planner(
+        &self,
+        p: &PlannerDef,
+        to_si: f64,
+    ) -> Result<(PlannerParams, Option<f64>), SceneError> {
         let item = "[planner]";
-        let count = |v: &Option<Spanned<i64>>,
-                     field: &str,
-                     min: i64,
-                     max: i64|
-         -> Result<Option<usize>, SceneError> {
-            match v {
-                Some(x) if (min..=max).contains(x.get_ref()) => Ok(Some(*x.get_ref() as usize)),
-                Some(x) => Err(self
-                    .err(x.span(), format!("must be between {min} and {max}"))
-                    .item(item)
-                    .field(field)),
-                None => Ok(None),
-            }
-        };
-        let len = |v: &Option<Spanned<f64>>, field: &str| -> Result<Option<f64>, SceneError> {
-            v.as_ref()
-                .map(|x| self.length(x, item, field, s))
-                .transpose()
-        };
-        let scale = match &p.scale {
-            Some(k) => {
-                let v = self.finite(k, item, "scale")?;
-                if v < 1.0 {
+        let mut params = PlannerParams::default();
+        // `length`: scene units to metres for a length, `None` for a plain number.
+        let checked =
+            |v: &Spanned<f64>, range: Range, length: Option<f64>| -> Result<f64, SceneError> {
+                let x = *v.get_ref() * length.unwrap_or(1.0);
+                if !range.contains(x) {
                     return Err(self
-                        .err(k.span(), "the scale coefficient k must be at least 1")
+                        .err(v.span(), range.requirement())
                         .item(item)
-                        .field("scale"));
+                        .field(range.field));
                 }
-                Some(v)
-            }
-            None => None,
+                if length.is_some() && x > MAX_LENGTH {
+                    return Err(self
+                        .err(
+                            v.span(),
+                            format!("must be at most {}", self.max_length(to_si)),
+                        )
+                        .item(item)
+                        .field(range.field));
+                }
+                Ok(x)
+            };
+        let count = |v: &Spanned<i64>, range: Range| -> Result<usize, SceneError> {
+            let f = Spanned::new(v.span(), *v.get_ref() as f64);
+            checked(&f, range, None).map(|x| x as usize)
         };
-        let max_scale = p
-            .max_scale
-            .as_ref()
-            .map(|k| self.finite(k, item, "max_scale"))
-            .transpose()?;
-        if let (Some(m), Some(k)) = (max_scale, scale.or(Some(1.0)))
-            && m < k
-        {
-            let span = p.max_scale.as_ref().map(|x| x.span()).unwrap_or(0..0);
-            return Err(self
-                .err(span, "must be at least `scale`")
-                .item(item)
-                .field("max_scale"));
+        if let Some(k) = &p.scale {
+            params.scale = checked(k, PlannerParams::SCALE, None)?;
+            params.max_scale = params.max_scale.max(params.scale);
         }
-        let hysteresis = len(&p.side_hysteresis, "side_hysteresis")?.unwrap_or(0.01);
-        let side_policy = match &p.side {
-            None => None,
-            Some(v) => Some(match v.get_ref().as_str() {
-                "opposite_fuzzy_center" => SidePolicy::OppositeFuzzyCenter { hysteresis },
-                "left" => SidePolicy::Fixed { side: Side::Left },
-                "right" => SidePolicy::Fixed { side: Side::Right },
-                other => {
-                    return Err(self
-                        .err(v.span(), format!("unknown side policy `{other}`: use \"opposite_fuzzy_center\", \"left\" or \"right\""))
-                        .item(item)
-                        .field("side"));
-                }
-            }),
+        if let Some(k) = &p.max_scale {
+            params.max_scale = checked(k, PlannerParams::MAX_SCALE, None)?;
+            if params.max_scale < params.scale {
+                return Err(self
+                    .err(k.span(), "must be at least `scale`")
+                    .item(item)
+                    .field("max_scale"));
+            }
+        }
+        if let Some(n) = &p.order {
+            params.order = count(n, PlannerParams::ORDER)?;
+        }
+        if let Some(n) = &p.circle_rays {
+            params.circle_rays = count(n, PlannerParams::CIRCLE_RAYS)?;
+        }
+        if let Some(n) = &p.max_repairs {
+            params.max_repairs = count(n, PlannerParams::MAX_REPAIRS)?;
+        }
+        if let Some(l) = &p.leg {
+            params.leg = checked(l, PlannerParams::LEG, Some(to_si))?;
+        }
+        if let Some(d) = &p.mid_step {
+            let delta = checked(d, PlannerParams::MID_STEP, Some(to_si))?;
+            params.mid = MidMethod::Stepping { delta };
+        }
+        let hysteresis = match &p.side_hysteresis {
+            Some(h) => checked(h, PlannerParams::SIDE_HYSTERESIS, Some(to_si))?,
+            None => match params.side_policy {
+                SidePolicy::OppositeFuzzyCenter { hysteresis } => hysteresis,
+                SidePolicy::Fixed { .. } => 0.0,
+            },
         };
-        Ok(PlannerSettings {
-            scale,
-            order: count(&p.order, "order", 2, 12)?,
-            margin: len(&p.margin, "margin")?,
-            leg: len(&p.leg, "leg")?,
-            circle_rays: count(&p.circle_rays, "circle_rays", 3, 64)?,
-            max_repairs: count(&p.max_repairs, "max_repairs", 0, 100)?,
-            max_scale,
-            side_policy,
-            mid: len(&p.mid_step, "mid_step")?.map(|delta| MidMethod::Stepping { delta }),
-        })
+        params.side_policy = match p.side.as_ref().map(|v| (v, v.get_ref().as_str())) {
+            None | Some((_, "opposite_fuzzy_center")) => {
+                SidePolicy::OppositeFuzzyCenter { hysteresis }
+            }
+            Some((_, "left")) => SidePolicy::Fixed { side: Side::Left },
+            Some((_, "right")) => SidePolicy::Fixed { side: Side::Right },
+            Some((v, other)) => {
+                return Err(self
+                    .err(v.span(), format!("unknown side policy `{other}`: use \"opposite_fuzzy_center\", \"left\" or \"right\""))
+                    .item(item)
+                    .field("side"));
+            }
+        };
+        let margin = p
+            .margin
+            .as_ref()
+            .map(|m| checked(m, PlannerParams::MARGIN, Some(to_si)))
+            .transpose()?;
+        Ok((params, margin))
     }
 
     fn obstacle(
         &self,
         o: &Spanned<ObstacleDef>,
-        s: f64,
+        to_si: f64,
         duration: f64,
     ) -> Result<SceneObstacle, SceneError> {
         let def = o.get_ref();
@@ -627,7 +602,7 @@ impl Loader<'_> {
                 .item("obstacle")
                 .field("name"));
         }
-        let shape = self.shape(&def.shape, &item, s)?;
+        let shape = self.shape(&def.shape, &item, to_si)?;
         let expr = |v: &Spanned<String>, field: &str| {
             Expression::parse(v.get_ref())
                 .map_err(|m| self.err(v.span(), m).item(item.clone()).field(field))
@@ -663,7 +638,7 @@ impl Loader<'_> {
             }
         }
         let height = match &def.height {
-            Some(h) => self.length(h, &item, "height", s)?,
+            Some(h) => self.length(h, &item, "height", to_si)?,
             None => 0.1,
         };
         Ok(SceneObstacle {
@@ -674,7 +649,7 @@ impl Loader<'_> {
         })
     }
 
-    fn shape(&self, v: &Spanned<ShapeDef>, item: &str, s: f64) -> Result<Shape, SceneError> {
+    fn shape(&self, v: &Spanned<ShapeDef>, item: &str, to_si: f64) -> Result<Shape, SceneError> {
         let bad = |msg: String| {
             self.err(v.span(), msg)
                 .item(item.to_string())
@@ -683,13 +658,13 @@ impl Loader<'_> {
         let pos = |x: f64, what: &str| -> Result<f64, SceneError> {
             if !(x.is_finite() && x > 0.0) {
                 Err(bad(format!("`{what}` must be a positive number")))
-            } else if x * s > MAX_LENGTH {
+            } else if x * to_si > MAX_LENGTH {
                 Err(bad(format!(
                     "`{what}` must be at most {}",
-                    self.max_length(s)
+                    self.max_length(to_si)
                 )))
             } else {
-                Ok(x * s)
+                Ok(x * to_si)
             }
         };
         Ok(match v.get_ref() {
@@ -744,10 +719,14 @@ impl Loader<'_> {
                 if vertices.iter().flatten().any(|x| !x.is_finite()) {
                     return Err(bad("vertices must be finite numbers".into()));
                 }
-                if vertices.iter().flatten().any(|x| x.abs() * s > MAX_LENGTH) {
+                if vertices
+                    .iter()
+                    .flatten()
+                    .any(|x| x.abs() * to_si > MAX_LENGTH)
+                {
                     return Err(bad(format!(
                         "vertices must be within ±{}",
-                        self.max_length(s)
+                        self.max_length(to_si)
                     )));
                 }
                 if vertices.len() > 1024 {
@@ -755,12 +734,12 @@ impl Loader<'_> {
                 }
                 let pts: Vec<Vec2> = vertices
                     .iter()
-                    .map(|[x, y]| Vec2::new(x * s, y * s))
+                    .map(|[x, y]| Vec2::new(x * to_si, y * to_si))
                     .collect();
                 if crate::geometry::shape::signed_area(&pts).abs() <= 0.0 {
                     return Err(bad("the polygon has no area".into()));
                 }
-                if self_intersects(&pts) {
+                if crate::geometry::self_intersects(&pts) {
                     return Err(bad("the polygon's edges cross each other".into()));
                 }
                 let class = if *irregular {
@@ -772,25 +751,4 @@ impl Loader<'_> {
             }
         })
     }
-}
-
-fn self_intersects(p: &[Vec2]) -> bool {
-    let n = p.len();
-    for i in 0..n {
-        for j in i + 1..n {
-            // Adjacent edges share a vertex.
-            if j == i + 1 || (i == 0 && j == n - 1) {
-                continue;
-            }
-            if crate::geometry::distance::segments_intersect(
-                p[i],
-                p[(i + 1) % n],
-                p[j],
-                p[(j + 1) % n],
-            ) {
-                return true;
-            }
-        }
-    }
-    false
 }

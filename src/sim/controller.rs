@@ -17,9 +17,11 @@
 use std::time::Instant;
 
 use super::forecast::Forecast;
-use crate::geometry::{Vec2, WorldShape, point_segment_distance, segment_shape_distance};
-use crate::planner::{Bezier, Obstacle, PathPlanner, Plan, PlanStatus, PlanningProblem};
+use crate::geometry::{Vec2, body_clearance, point_segment_distance};
+use crate::named::Named;
+use crate::planner::{Bezier, Obstacle, PathPlanner, Plan, PlanStatus, PlanningProblem, shapes};
 use crate::robot::{ArcLengthPath, BodyTargets, FollowTheLeader, SnakeModel};
+use crate::scene::Scene;
 
 /// Margin retries per replan when the body placed on a plan is too close.
 const MARGIN_RETRIES: usize = 3;
@@ -93,16 +95,16 @@ impl Adoption {
     }
 }
 
-impl std::str::FromStr for Adoption {
-    type Err = String;
+impl Named for Adoption {
+    const WHAT: &'static str = "adoption";
+    const CHOICES: &'static [Self] = &[Adoption::Checked, Adoption::Always];
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        [Adoption::Checked, Adoption::Always]
-            .into_iter()
-            .find(|a| a.name() == s)
-            .ok_or_else(|| format!("unknown adoption `{s}`: use checked or always"))
+    fn name(self) -> &'static str {
+        Adoption::name(self)
     }
 }
+
+crate::from_str_by_name!(Adoption);
 
 /// A moment when no command could keep the safety distance in the forecast.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -130,6 +132,13 @@ pub struct Unavoidable {
     pub unavoidable: bool,
 }
 
+/// Extra clearance (m) over the safety distance a held body must keep
+/// before it retreats, and that a placed body must keep for a plan to be
+/// adopted (README and the comparison's report quote it from here).
+pub const HOLD_BUFFER: f64 = 0.02;
+/// Largest key-node displacement (m) accepted when adopting a plan.
+pub const JUMP_LIMIT: f64 = 0.03;
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerConfig {
     /// Tip speed along the path when deploying (m/s).
@@ -146,6 +155,24 @@ pub struct ControllerConfig {
     pub replan_period: f64,
     /// When the run ends (s): nothing beyond it is planned ahead for.
     pub end_time: f64,
+}
+
+impl ControllerConfig {
+    /// The workbench's controller for `scene` and `robot`: deploy at the
+    /// task's speed, retreat at three times that within the feed's velocity
+    /// limit, hold and adopt with [`HOLD_BUFFER`] and [`JUMP_LIMIT`].
+    pub fn new(scene: &Scene, robot: &SnakeModel, adoption: Adoption, replan_period: f64) -> Self {
+        Self {
+            deploy_speed: scene.task.deploy_speed,
+            retreat_speed: (3.0 * scene.task.deploy_speed).min(robot.feed.velocity),
+            safety_distance: scene.task.safety_distance,
+            hold_buffer: HOLD_BUFFER,
+            jump_limit: JUMP_LIMIT,
+            adoption,
+            replan_period,
+            end_time: scene.duration,
+        }
+    }
 }
 
 /// What one replan did.
@@ -323,7 +350,11 @@ impl Controller {
             let path = ArcLengthPath::from_pieces(&plan.pieces);
             let s_tip = self.tip_on(&path);
             let candidate = self.mapping.targets(&path, s_tip);
-            let clear = body_clearance(&candidate.realized, &problem.obstacles, self.link_radius);
+            let clear = body_clearance(
+                &candidate.realized,
+                shapes(&problem.obstacles),
+                self.link_radius,
+            );
             if clear >= need
                 || attempt == MARGIN_RETRIES
                 || self.config.adoption == Adoption::Always
@@ -494,7 +525,7 @@ impl Controller {
     /// is clear with room, retreat when it is not, or when the path switched
     /// sides; reacting to the present only.
     fn reactive_mode(&self, obstacles: &[Obstacle]) -> Mode {
-        let clear = body_clearance(&self.targets.realized, obstacles, self.link_radius);
+        let clear = body_clearance(&self.targets.realized, shapes(obstacles), self.link_radius);
         let hold = self.config.safety_distance + self.config.hold_buffer;
         match (self.rejection, self.mode) {
             _ if self.s_tip <= 0.0 => Mode::Holding,
@@ -664,11 +695,7 @@ impl Controller {
         {
             return;
         }
-        let clearance = body_clearance(
-            &self.targets.realized,
-            std::slice::from_ref(o),
-            self.link_radius,
-        );
+        let clearance = body_clearance(&self.targets.realized, [&o.shape], self.link_radius);
         let retract_speed = self.config.retreat_speed;
         let time_to_retract = self.s_tip / retract_speed;
         let closing_speed = self.forecast.speed_bound(i, time_to_retract);
@@ -738,7 +765,7 @@ impl Controller {
                 let Some(shape) = self.forecast.shape_at(i, tau) else {
                     continue;
                 };
-                let d = chain_clearance(&nodes, &shape, self.link_radius, f64::INFINITY);
+                let d = body_clearance(&nodes, [&shape], self.link_radius);
                 if d < worst.0 {
                     worst = (d, Some(i));
                 }
@@ -845,25 +872,108 @@ fn side_of(points: &[Vec2], c: Vec2, reach: f64) -> Option<SideOf> {
     best
 }
 
-/// Surface clearance of a node chain (capsules of `radius`) to one shape.
-/// `below` bounds the result from above: links whose bounding-circle bound
-/// cannot beat it are not measured exactly.
-fn chain_clearance(nodes: &[Vec2], shape: &WorldShape, radius: f64, below: f64) -> f64 {
-    let (center, reach) = shape.bounding_circle();
-    let mut best = below;
-    for w in nodes.windows(2) {
-        // The bounding circle bounds the distance from below; only a nearer chance needs the exact distance.
-        if point_segment_distance(center, w[0], w[1]) - reach - radius >= best {
-            continue;
-        }
-        best = best.min(segment_shape_distance(w[0], w[1], shape) - radius);
-    }
-    best
-}
+#[cfg(test)]
+mod tests {
+    //! The mode machine on the circle scene: a body deployed for a few
+    //! seconds, then obstacles placed against it.
+    use super::*;
+    use crate::geometry::{Pose2, Shape};
+    use crate::planner::PlannerKind;
+    use crate::scene::Setup;
+    use crate::sim::forecast::Prediction;
 
-/// Surface clearance of the body (links as capsules of `radius` on the node chain) to the obstacles.
-pub fn body_clearance(nodes: &[Vec2], obstacles: &[Obstacle], radius: f64) -> f64 {
-    obstacles.iter().fold(f64::INFINITY, |best, o| {
-        chain_clearance(nodes, &o.shape, radius, best)
-    })
+    /// A controller that has deployed on the circle scene for `seconds`.
+    fn deployed_for(seconds: f64) -> (Setup, Controller) {
+        let setup = Setup::load("circle", None).expect("the circle scene");
+        let scene = &setup.scene;
+        let planner = setup
+            .planner(PlannerKind::Gtvp, &Default::default(), 1)
+            .expect("parameters");
+        let config =
+            ControllerConfig::new(scene, &setup.robot, Adoption::Checked, scene.replan_period);
+        let mut c = Controller::new(
+            planner,
+            &setup.robot,
+            scene.task.start,
+            scene.task.start_direction,
+            config,
+            Forecast::new(Prediction::Observed, scene),
+        );
+        let steps = (seconds / scene.dt).round() as usize;
+        let every = (scene.replan_period / scene.dt).round() as usize;
+        for i in 0..steps {
+            let t = i as f64 * scene.dt;
+            if i % every == 0 {
+                c.replan(&scene.problem_at(t));
+            }
+            c.advance(t, scene.dt, &scene.obstacles_at(t));
+        }
+        (setup, c)
+    }
+
+    /// A disc of `radius` whose surface is `gap` from the body's node `i`, beside the path.
+    fn disc_near(c: &Controller, i: usize, gap: f64, radius: f64) -> Obstacle {
+        let node = c.targets.realized[i];
+        let at = node + Vec2::new(0.0, c.link_radius + gap + radius);
+        Obstacle {
+            name: "probe".into(),
+            shape: Shape::Circle { radius }.placed(&Pose2::new(at, 0.0)),
+        }
+    }
+
+    #[test]
+    fn a_retracted_body_holds_and_a_deploying_body_deploys() {
+        let (setup, fresh) = deployed_for(0.0);
+        assert_eq!(
+            fresh.reactive_mode(&setup.scene.obstacles_at(0.0)),
+            Mode::Holding
+        );
+        let (_, c) = deployed_for(3.0);
+        assert_eq!(c.mode(), Mode::Deploying);
+        assert!(
+            c.tip_progress().0 > 0.4,
+            "the tip deployed {} m",
+            c.tip_progress().0
+        );
+    }
+
+    #[test]
+    fn without_a_plan_the_body_holds_while_clear_and_retreats_when_close() {
+        let (setup, mut c) = deployed_for(3.0);
+        let need = setup.scene.task.safety_distance + HOLD_BUFFER;
+        let tip = c.targets.realized.len() - 1;
+        c.rejection = Some(Rejection::Infeasible);
+        let clear = disc_near(&c, tip, need + 0.01, 0.05);
+        assert_eq!(c.reactive_mode(&[clear]), Mode::Holding);
+        let close = disc_near(&c, tip, need - 0.005, 0.05);
+        assert_eq!(c.reactive_mode(&[close]), Mode::Retreating);
+        // Once retreating it goes on until a second buffer of room opens (hysteresis).
+        c.mode = Mode::Retreating;
+        let between = disc_near(&c, tip, need + HOLD_BUFFER / 2.0, 0.05);
+        assert_eq!(c.reactive_mode(&[between]), Mode::Retreating);
+        let far = disc_near(&c, tip, need + 2.0 * HOLD_BUFFER, 0.05);
+        assert_eq!(c.reactive_mode(&[far]), Mode::Holding);
+    }
+
+    #[test]
+    fn a_plan_on_the_other_side_makes_the_body_retreat_however_clear_it_is() {
+        let (_, mut c) = deployed_for(3.0);
+        c.rejection = Some(Rejection::Jump);
+        assert_eq!(c.reactive_mode(&[]), Mode::Retreating);
+    }
+
+    #[test]
+    fn the_config_quotes_the_workbench_constants_and_the_feed_limit() {
+        let setup = Setup::load("circle", None).expect("the circle scene");
+        let config = ControllerConfig::new(&setup.scene, &setup.robot, Adoption::Checked, 0.1);
+        assert_eq!(
+            (config.hold_buffer, config.jump_limit),
+            (HOLD_BUFFER, JUMP_LIMIT)
+        );
+        let deploy = setup.scene.task.deploy_speed;
+        assert_eq!(
+            config.retreat_speed,
+            (3.0 * deploy).min(setup.robot.feed.velocity)
+        );
+    }
 }

@@ -15,6 +15,7 @@
 //! compare against (`--predict laws`), not what a robot could do.
 
 use crate::geometry::{Pose2, Vec2, WorldShape};
+use crate::named::Named;
 use crate::planner::Obstacle;
 use crate::scene::Scene;
 
@@ -41,16 +42,16 @@ impl Prediction {
     }
 }
 
-impl std::str::FromStr for Prediction {
-    type Err = String;
+impl Named for Prediction {
+    const WHAT: &'static str = "prediction";
+    const CHOICES: &'static [Self] = &[Prediction::Observed, Prediction::Laws];
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        [Prediction::Observed, Prediction::Laws]
-            .into_iter()
-            .find(|p| p.name() == s)
-            .ok_or_else(|| format!("unknown prediction `{s}`: use observed or laws"))
+    fn name(self) -> &'static str {
+        Prediction::name(self)
     }
 }
+
+crate::from_str_by_name!(Prediction);
 
 #[derive(Debug, Clone, Copy)]
 struct Observed {

@@ -6,7 +6,6 @@
 //! Observers (the trace writer, the progress bar, the recorder) read each
 //! step and change nothing.
 
-use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::controller::{
@@ -15,9 +14,10 @@ use super::controller::{
 use super::forecast::{Forecast, Prediction};
 use super::measure::{Measurement, measure};
 use super::world::{SimError, SimWorld};
-use crate::planner::{BaselineParams, PathPlanner, PlanStatus, PlannerKind};
-use crate::robot::{RobotError, SnakeModel};
-use crate::scene::Scene;
+use crate::geometry::{Shape, Units, Vec2};
+use crate::planner::{BaselineParams, ParamError, PathPlanner, PlanStatus, PlannerKind};
+use crate::robot::SnakeModel;
+use crate::scene::{Scene, Setup};
 use crate::stats::Stats;
 
 /// A simulated joint this far past its limit (rad) means the physics diverged:
@@ -27,13 +27,12 @@ const DIVERGED_JOINT_EXCESS: f64 = 0.5;
 /// Most physics steps in one run (the summary keeps a plan time per replan).
 pub const MAX_STEPS: usize = 10_000_000;
 
-/// Overrides of the scene's timing and robot.
+/// Overrides of the scene's timing, and the controller's choices.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     pub duration: Option<f64>,
     pub dt: Option<f64>,
     pub replan_period: Option<f64>,
-    pub robot: Option<PathBuf>,
     /// Which planner the controller replans with (GTVP by default).
     pub planner: PlannerKind,
     /// Seed of a sampling planner's generator.
@@ -48,11 +47,17 @@ pub struct RunOptions {
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     #[error(transparent)]
-    Robot(#[from] RobotError),
-    #[error(transparent)]
     Sim(#[from] SimError),
-    #[error("{0}")]
-    Options(String),
+    #[error("planner parameters: {0}")]
+    Params(#[from] ParamError),
+    /// A timing (`duration`, `dt` or `replan_period`) that is not a positive
+    /// number of seconds.
+    #[error("{field} {value}: must be a positive number of seconds")]
+    Timing { field: &'static str, value: f64 },
+    #[error(
+        "{duration} s in steps of {dt} s is {steps:.0} physics steps; a run may have at most {MAX_STEPS}"
+    )]
+    TooManySteps { duration: f64, dt: f64, steps: f64 },
     /// A motion law that is not a finite number at some instant of the run.
     #[error("{0}")]
     Motion(String),
@@ -86,18 +91,23 @@ pub struct Minimum {
     pub t: f64,
 }
 
-impl Minimum {
-    fn new() -> Self {
+impl Default for Minimum {
+    fn default() -> Self {
         Self {
             value: f64::INFINITY,
             t: 0.0,
         }
     }
+}
 
-    fn take(&mut self, value: f64, t: f64) {
-        if value < self.value {
+impl Minimum {
+    /// Keep `value` if it is smaller; true when it was.
+    fn take(&mut self, value: f64, t: f64) -> bool {
+        let smaller = value < self.value;
+        if smaller {
             *self = Self { value, t };
         }
+        smaller
     }
 }
 
@@ -105,6 +115,9 @@ impl Minimum {
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct RunSummary {
     pub scene: String,
+    /// The units [`Self::check_failures`] speaks (the scene's).
+    #[serde(skip)]
+    pub units: Units,
     pub robot: String,
     pub planner: String,
     pub adoption: Adoption,
@@ -167,10 +180,10 @@ impl RunSummary {
         }
         if self.min_clearance.value < self.safety_distance {
             out.push(format!(
-                "clearance {:.1} mm at t = {:.2} s is below the safety distance {:.1} mm",
-                self.min_clearance.value * 1e3,
+                "clearance {} at t = {:.2} s is below the safety distance {}",
+                self.units.length(self.min_clearance.value),
                 self.min_clearance.t,
-                self.safety_distance * 1e3
+                self.units.length(self.safety_distance)
             ));
         }
         if self.contact_steps > 0 {
@@ -178,15 +191,15 @@ impl RunSummary {
         }
         for e in &self.unavoidable {
             out.push(format!(
-                "no safe command at t = {:.2} s ({}): `{}` closes in at {:.0} mm/s with {:.1} mm left over the safety distance ({:.2} s), retracting takes {:.2} s at {:.0} mm/s",
+                "no safe command at t = {:.2} s ({}): `{}` closes in at {} with {} left over the safety distance ({:.2} s), retracting takes {:.2} s at {}",
                 e.t,
                 if e.unavoidable { "unavoidable" } else { "avoidable: the approach was observable before" },
                 e.obstacle,
-                e.closing_speed * 1e3,
-                (e.clearance - self.safety_distance) * 1e3,
+                self.units.speed(e.closing_speed),
+                self.units.length(e.clearance - self.safety_distance),
                 e.time_to_safety,
                 e.time_to_retract,
-                e.retract_speed * 1e3
+                self.units.speed(e.retract_speed)
             ));
         }
         if self.infeasible_ticks > 0 {
@@ -205,202 +218,334 @@ impl RunSummary {
     }
 }
 
-/// Run `scene` to the end (or its overridden duration).
+/// Run the setup's scene to its end (or the overridden duration).
 pub fn run(
-    scene: &Scene,
+    setup: &Setup,
     options: &RunOptions,
     observers: &mut [&mut dyn Observer],
 ) -> Result<RunSummary, RunError> {
-    let mut scene = scene.clone();
-    if let Some(dt) = options.dt {
-        scene.dt = dt;
-    }
-    if let Some(p) = options.replan_period {
-        scene.replan_period = p;
-    }
-    scene.duration = options.duration.unwrap_or(scene.duration);
-    let duration = scene.duration;
-    for (name, v) in [
-        ("--duration", duration),
-        ("--dt", scene.dt),
-        ("--replan-period", scene.replan_period),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(RunError::Options(format!(
-                "{name} {v}: must be a positive number of seconds"
-            )));
-        }
-    }
-    let steps = duration / scene.dt;
-    if steps > MAX_STEPS as f64 {
-        return Err(RunError::Options(format!(
-            "{duration} s in steps of {} s is {steps:.0} physics steps; a run may have at most {MAX_STEPS}",
-            scene.dt
-        )));
-    }
-    let urdf = options
-        .robot
-        .clone()
-        .unwrap_or_else(|| scene.robot_urdf.clone());
-    let robot = SnakeModel::load(&urdf)?;
-    let params = scene.planner_params_for(&robot);
-    let margin = params.margin;
-    let planner = options
-        .planner
-        .build(&params, &options.baseline, options.seed)
-        .map_err(RunError::Options)?;
+    let scene = options.timed(&setup.scene)?;
+    let planner = setup.planner(options.planner, &options.baseline, options.seed)?;
+    let setup = Setup {
+        scene,
+        ..setup.clone()
+    };
     run_with(
-        &scene,
-        &robot,
-        &urdf,
+        &setup,
         planner,
-        margin,
         (options.adoption, options.prediction),
         observers,
     )
 }
 
-/// Run `scene` over its duration with a given planner.
+impl RunOptions {
+    /// The scene with this run's timing, each value checked.
+    fn timed(&self, scene: &Scene) -> Result<Scene, RunError> {
+        let mut scene = scene.clone();
+        scene.dt = self.dt.unwrap_or(scene.dt);
+        scene.replan_period = self.replan_period.unwrap_or(scene.replan_period);
+        scene.duration = self.duration.unwrap_or(scene.duration);
+        for (field, value) in [
+            ("duration", scene.duration),
+            ("dt", scene.dt),
+            ("replan_period", scene.replan_period),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(RunError::Timing { field, value });
+            }
+        }
+        let steps = scene.duration / scene.dt;
+        if steps > MAX_STEPS as f64 {
+            return Err(RunError::TooManySteps {
+                duration: scene.duration,
+                dt: scene.dt,
+                steps,
+            });
+        }
+        Ok(scene)
+    }
+}
+
+/// Run the setup's scene over its duration with a given planner.
 pub fn run_with(
-    scene: &Scene,
-    robot: &SnakeModel,
-    urdf: &Path,
+    setup: &Setup,
     planner: Box<dyn PathPlanner>,
-    margin: f64,
     (adoption, prediction): (Adoption, Prediction),
     observers: &mut [&mut dyn Observer],
 ) -> Result<RunSummary, RunError> {
     let started = Instant::now();
-    let duration = scene.duration;
-    let mut world = SimWorld::new(scene, robot, urdf)?;
-    let every = (scene.replan_period / scene.dt).round().max(1.0) as usize;
-    let config = ControllerConfig {
-        deploy_speed: scene.task.deploy_speed,
-        // Three times the deploy speed, within the feed's velocity limit.
-        retreat_speed: (3.0 * scene.task.deploy_speed).min(robot.feed.velocity),
-        safety_distance: scene.task.safety_distance,
-        hold_buffer: 0.02,
-        jump_limit: 0.03,
-        adoption,
-        replan_period: every as f64 * scene.dt,
-        end_time: duration,
-    };
-    let mut controller = Controller::new(
-        planner,
-        robot,
-        scene.task.start,
-        scene.task.start_direction,
-        config,
-        Forecast::new(prediction, scene),
-    );
-    let planner_name = controller.planner_name().to_string();
+    let mut run = Run::new(setup, planner, adoption, prediction)?;
+    for step in 1..=run.steps {
+        if run.step(step, observers)? == Flow::Diverged {
+            break;
+        }
+    }
+    Ok(run.finish(started))
+}
 
-    let shapes: Vec<_> = scene.obstacles.iter().map(|o| o.shape.clone()).collect();
-    let steps = (duration / scene.dt).round() as usize;
-    let nodes = robot.key_node_count();
-    let mut s = RunSummary {
-        scene: scene.name.clone(),
-        robot: robot.name.clone(),
-        planner: planner_name,
-        adoption,
-        prediction,
-        duration,
-        dt: scene.dt,
-        replan_period: every as f64 * scene.dt,
-        steps,
-        replans: 0,
-        safety_distance: scene.task.safety_distance,
-        margin,
-        min_clearance: Minimum::new(),
-        min_clearance_link: None,
-        min_clearance_obstacle: None,
-        node_min_clearance: vec![Minimum::new(); nodes],
-        contact_steps: 0,
-        max_contacts: 0,
-        deepest_penetration: 0.0,
-        intervals: vec![],
-        holds: 0,
-        retreats: 0,
-        infeasible_ticks: 0,
-        rejected_ticks: 0,
-        plan_time_us: Stats::default(),
-        joint_error_max: 0.0,
-        joint_error_rms: 0.0,
-        tip_error_max: 0.0,
-        joint_limit_excess: 0.0,
-        deployed_at: None,
-        tip_to_end_max: None,
-        largest_deflection: 0.0,
-        clamped_steps: 0,
-        diverged_at: None,
-        unavoidable: vec![],
-        wall_seconds: 0.0,
-        sim_seconds_per_wall_second: 0.0,
-    };
-    let mut plan_times = Vec::with_capacity(steps / every + 1);
-    let mut status = PlanStatus::Certified;
-    let mut error_sq = 0.0;
-    let mut error_n = 0usize;
-    let mut actual = vec![0.0; robot.joints.len() + 1];
-    // No link of an intact body gets farther from x_start than this.
-    let reach = 2.0 * (robot.body_length() + (scene.task.end - scene.task.start).norm());
-    for step in 1..=steps {
-        let t = step as f64 * scene.dt;
-        if let Some(fault) = scene.motion_fault(t) {
+/// Whether the run goes on after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Flow {
+    Continue,
+    /// The physics diverged: the measurements past this mean nothing.
+    Diverged,
+}
+
+/// One run in progress: the world, the controller and the summary so far.
+struct Run<'a> {
+    scene: &'a Scene,
+    robot: &'a SnakeModel,
+    world: SimWorld,
+    controller: Controller,
+    shapes: Vec<Shape>,
+    steps: usize,
+    /// Physics steps per replan.
+    every: usize,
+    /// No link of an intact body gets farther from x_start than this (m).
+    reach: f64,
+    /// The joints' simulated positions, feed first.
+    actual: Vec<f64>,
+    status: PlanStatus,
+    summary: SummaryBuilder<'a>,
+}
+
+impl<'a> Run<'a> {
+    fn new(
+        setup: &'a Setup,
+        planner: Box<dyn PathPlanner>,
+        adoption: Adoption,
+        prediction: Prediction,
+    ) -> Result<Self, RunError> {
+        let (scene, robot) = (&setup.scene, &setup.robot);
+        let world = SimWorld::new(scene, robot, &setup.urdf)?;
+        let every = (scene.replan_period / scene.dt).round().max(1.0) as usize;
+        let config = ControllerConfig::new(scene, robot, adoption, every as f64 * scene.dt);
+        let controller = Controller::new(
+            planner,
+            robot,
+            scene.task.start,
+            scene.task.start_direction,
+            config,
+            Forecast::new(prediction, scene),
+        );
+        let steps = (scene.duration / scene.dt).round() as usize;
+        let summary = SummaryBuilder::new(setup, &controller, (adoption, prediction), steps, every);
+        Ok(Self {
+            scene,
+            robot,
+            world,
+            controller,
+            shapes: scene.obstacles.iter().map(|o| o.shape.clone()).collect(),
+            steps,
+            every,
+            reach: 2.0 * (robot.body_length() + (scene.task.end - scene.task.start).norm()),
+            actual: vec![0.0; robot.joints.len() + 1],
+            status: PlanStatus::Certified,
+            summary,
+        })
+    }
+
+    /// One physics step, as a list of stages.
+    fn step(&mut self, step: usize, observers: &mut [&mut dyn Observer]) -> Result<Flow, RunError> {
+        let t = step as f64 * self.scene.dt;
+        if let Some(fault) = self.scene.motion_fault(t) {
             return Err(RunError::Motion(fault));
         }
-        world.move_obstacles(scene, t);
-        let obstacles = scene.obstacles_at(t);
-        let report = ((step - 1) % every == 0).then(|| controller.replan(&scene.problem_at(t)));
-        if let Some(r) = &report {
-            s.replans += 1;
-            plan_times.push(r.plan_time_us);
-            status = r.plan.status;
-            if r.plan.status == PlanStatus::Infeasible {
-                s.infeasible_ticks += 1;
-            } else if !r.adopted {
-                s.rejected_ticks += 1;
-            }
+        self.world.move_obstacles(self.scene, t);
+        let report = self.replan_if_due(step, t);
+        let targets = self.drive_motors(t);
+        self.world.step(t)?;
+        let m = measure(&self.world, &self.shapes);
+        self.read_joints();
+        if self.diverged(&m) {
+            self.summary.diverged_at(t);
+            return Ok(Flow::Diverged);
         }
-        let (q, v) = controller.advance(t, scene.dt, &obstacles);
-        for (i, (target, vel)) in q.iter().zip(&v).enumerate() {
-            world.drive(i, *target, *vel);
+        self.summary
+            .step(t, &m, (&self.actual, &targets), &self.controller);
+        let view = StepView {
+            scene: self.scene,
+            step,
+            t,
+            world: &self.world,
+            controller: &self.controller,
+            measurement: &m,
+            replan: report.as_ref(),
+            status: self.status,
+            targets: &targets,
+            actual: &self.actual,
+        };
+        for o in observers.iter_mut() {
+            o.on_step(&view);
         }
-        world.step(t)?;
-        let m = measure(&world, &shapes);
+        Ok(Flow::Continue)
+    }
 
-        // Bookkeeping on the simulated state.
-        actual[0] = world.joint_position(&world.feed);
-        for (i, j) in world.joints.iter().enumerate() {
-            actual[i + 1] = world.joint_position(j);
+    /// On a replan tick: plan from the obstacles' poses at `t`, maybe adopt.
+    fn replan_if_due(&mut self, step: usize, t: f64) -> Option<ReplanReport> {
+        if !(step - 1).is_multiple_of(self.every) {
+            return None;
         }
-        // Past this the measurements mean nothing: stop before recording the step, and say when.
+        let report = self.controller.replan(&self.scene.problem_at(t));
+        self.status = report.plan.status;
+        self.summary.replan(&report);
+        Some(report)
+    }
+
+    /// Advance the controller and set every motor's target; the targets, feed first.
+    fn drive_motors(&mut self, t: f64) -> Vec<f64> {
+        let obstacles = self.scene.obstacles_at(t);
+        let (q, v) = self.controller.advance(t, self.scene.dt, &obstacles);
+        for (i, (target, velocity)) in q.iter().zip(&v).enumerate() {
+            self.world.drive(i, *target, *velocity);
+        }
+        q
+    }
+
+    fn read_joints(&mut self) {
+        self.actual[0] = self.world.joint_position(&self.world.feed);
+        for (i, j) in self.world.joints.iter().enumerate() {
+            self.actual[i + 1] = self.world.joint_position(j);
+        }
+    }
+
+    /// A link flung beyond reach or a joint far past its limit (a kinematic
+    /// obstacle crushed the body): the physics diverged.
+    fn diverged(&self, m: &Measurement) -> bool {
         let far = m
             .link_axes
             .iter()
             .flat_map(|(a, b)| [a, b])
-            .map(|p| (p - scene.task.start).norm())
+            .map(|p| (p - self.scene.task.start).norm())
             .fold(0.0, f64::max);
-        let excess = actual[1..]
-            .iter()
-            .zip(&robot.joints)
-            .map(|(a, j)| (a - j.upper).max(j.lower - a))
-            .fold(0.0, f64::max);
-        if far > reach || excess > DIVERGED_JOINT_EXCESS || !far.is_finite() {
-            s.diverged_at = Some(t);
-            break;
+        far > self.reach
+            || !far.is_finite()
+            || joint_limit_excess(&self.actual, self.robot) > DIVERGED_JOINT_EXCESS
+    }
+
+    fn finish(mut self, started: Instant) -> RunSummary {
+        self.controller.finish(self.scene.duration);
+        self.summary
+            .finish(&self.controller, started.elapsed().as_secs_f64())
+    }
+}
+
+/// Largest violation of a joint limit (rad; 0 or less when all are within).
+fn joint_limit_excess(actual: &[f64], robot: &SnakeModel) -> f64 {
+    actual[1..]
+        .iter()
+        .zip(&robot.joints)
+        .map(|(a, j)| (a - j.upper).max(j.lower - a))
+        .fold(0.0, f64::max)
+}
+
+/// The one builder of [`RunSummary`]: fixed fields at the start, then what
+/// each replan and each step adds, then the totals at the end.
+struct SummaryBuilder<'a> {
+    scene: &'a Scene,
+    robot: &'a SnakeModel,
+    summary: RunSummary,
+    plan_times: Vec<f64>,
+    error_sq: f64,
+    error_n: usize,
+}
+
+impl<'a> SummaryBuilder<'a> {
+    fn new(
+        setup: &'a Setup,
+        controller: &Controller,
+        (adoption, prediction): (Adoption, Prediction),
+        steps: usize,
+        every: usize,
+    ) -> Self {
+        let scene = &setup.scene;
+        let summary = RunSummary {
+            scene: scene.name.clone(),
+            units: scene.units,
+            robot: setup.robot.name.clone(),
+            planner: controller.planner_name().to_string(),
+            adoption,
+            prediction,
+            duration: scene.duration,
+            dt: scene.dt,
+            replan_period: every as f64 * scene.dt,
+            steps,
+            replans: 0,
+            safety_distance: scene.task.safety_distance,
+            margin: setup.params.margin,
+            min_clearance: Minimum::default(),
+            min_clearance_link: None,
+            min_clearance_obstacle: None,
+            node_min_clearance: vec![Minimum::default(); setup.robot.key_node_count()],
+            contact_steps: 0,
+            max_contacts: 0,
+            deepest_penetration: 0.0,
+            intervals: vec![],
+            holds: 0,
+            retreats: 0,
+            infeasible_ticks: 0,
+            rejected_ticks: 0,
+            plan_time_us: Stats::default(),
+            joint_error_max: 0.0,
+            joint_error_rms: 0.0,
+            tip_error_max: 0.0,
+            joint_limit_excess: 0.0,
+            deployed_at: None,
+            tip_to_end_max: None,
+            largest_deflection: 0.0,
+            clamped_steps: 0,
+            diverged_at: None,
+            unavoidable: vec![],
+            wall_seconds: 0.0,
+            sim_seconds_per_wall_second: 0.0,
+        };
+        Self {
+            scene,
+            robot: &setup.robot,
+            summary,
+            plan_times: Vec::with_capacity(steps / every + 1),
+            error_sq: 0.0,
+            error_n: 0,
         }
-        s.joint_limit_excess = s.joint_limit_excess.max(excess);
+    }
+
+    fn replan(&mut self, r: &ReplanReport) {
+        let s = &mut self.summary;
+        s.replans += 1;
+        self.plan_times.push(r.plan_time_us);
+        if r.plan.status == PlanStatus::Infeasible {
+            s.infeasible_ticks += 1;
+        } else if !r.adopted {
+            s.rejected_ticks += 1;
+        }
+    }
+
+    fn diverged_at(&mut self, t: f64) {
+        self.summary.diverged_at = Some(t);
+    }
+
+    /// What one physics step adds: tracking (the joints' simulated
+    /// positions against their targets), the tip, clearances, contacts.
+    fn step(
+        &mut self,
+        t: f64,
+        m: &Measurement,
+        (actual, q): (&[f64], &[f64]),
+        controller: &Controller,
+    ) {
+        let (scene, robot) = (self.scene, self.robot);
+        let s = &mut self.summary;
+        s.joint_limit_excess = s.joint_limit_excess.max(joint_limit_excess(actual, robot));
         for (a, target) in actual[1..].iter().zip(&q[1..]) {
             let e = (a - target).abs();
             s.joint_error_max = s.joint_error_max.max(e);
-            error_sq += e * e;
-            error_n += 1;
+            self.error_sq += e * e;
+            self.error_n += 1;
         }
         let targets = controller.targets();
         s.largest_deflection = s.largest_deflection.max(targets.largest_deflection);
         s.clamped_steps += usize::from(targets.clamped > 0);
-        let tip = m.link_axes.last().map(|a| a.1).unwrap_or_default();
+        let tip: Vec2 = m.link_axes.last().map(|a| a.1).unwrap_or_default();
         if let Some(target_tip) = targets.realized.last() {
             s.tip_error_max = s.tip_error_max.max((tip - target_tip).norm());
         }
@@ -411,15 +556,11 @@ pub fn run_with(
             let d = (tip - scene.task.end).norm();
             s.tip_to_end_max = Some(s.tip_to_end_max.map_or(d, |x: f64| x.max(d)));
         }
-        if m.min_clearance < s.min_clearance.value {
-            s.min_clearance = Minimum {
-                value: m.min_clearance,
-                t,
-            };
-            if let Some((link, obstacle)) = m.closest {
-                s.min_clearance_link = Some(robot.links[link].name.clone());
-                s.min_clearance_obstacle = Some(scene.obstacles[obstacle].name.clone());
-            }
+        if s.min_clearance.take(m.min_clearance, t)
+            && let Some((link, obstacle)) = m.closest
+        {
+            s.min_clearance_link = Some(robot.links[link].name.clone());
+            s.min_clearance_obstacle = Some(scene.obstacles[obstacle].name.clone());
         }
         for (n, d) in s.node_min_clearance.iter_mut().zip(&m.node_clearance) {
             n.take(*d, t);
@@ -429,42 +570,23 @@ pub fn run_with(
             s.max_contacts = s.max_contacts.max(m.contacts);
             s.deepest_penetration = s.deepest_penetration.max(m.deepest_penetration);
         }
-        let view = StepView {
-            scene,
-            step,
-            t,
-            world: &world,
-            controller: &controller,
-            measurement: &m,
-            replan: report.as_ref(),
-            status,
-            targets: &q,
-            actual: &actual,
-        };
-        for o in observers.iter_mut() {
-            o.on_step(&view);
-        }
     }
-    controller.finish(duration);
-    s.intervals = controller.intervals().to_vec();
-    s.unavoidable = controller.unavoidable().to_vec();
-    s.holds = s
-        .intervals
-        .iter()
-        .filter(|i| i.mode == Mode::Holding)
-        .count();
-    s.retreats = s
-        .intervals
-        .iter()
-        .filter(|i| i.mode == Mode::Retreating)
-        .count();
-    s.plan_time_us = Stats::of(&plan_times);
-    s.joint_error_rms = if error_n > 0 {
-        (error_sq / error_n as f64).sqrt()
-    } else {
-        0.0
-    };
-    s.wall_seconds = started.elapsed().as_secs_f64();
-    s.sim_seconds_per_wall_second = duration / s.wall_seconds.max(1e-9);
-    Ok(s)
+
+    fn finish(self, controller: &Controller, wall_seconds: f64) -> RunSummary {
+        let mut s = self.summary;
+        s.intervals = controller.intervals().to_vec();
+        s.unavoidable = controller.unavoidable().to_vec();
+        let count = |mode| s.intervals.iter().filter(|i| i.mode == mode).count();
+        s.holds = count(Mode::Holding);
+        s.retreats = count(Mode::Retreating);
+        s.plan_time_us = Stats::of(&self.plan_times);
+        s.joint_error_rms = if self.error_n > 0 {
+            (self.error_sq / self.error_n as f64).sqrt()
+        } else {
+            0.0
+        };
+        s.wall_seconds = wall_seconds;
+        s.sim_seconds_per_wall_second = s.duration / wall_seconds.max(1e-9);
+        s
+    }
 }

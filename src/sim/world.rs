@@ -105,117 +105,9 @@ impl SimWorld {
     /// The scene's world at t = 0 with the snake retracted: tip at x_start,
     /// the body straight behind it along -d_start.
     pub fn new(scene: &Scene, robot: &SnakeModel, urdf: &Path) -> Result<Self, SimError> {
-        let path = urdf.display().to_string();
-        let mut physics = PhysicsWorld::new();
-        // The snake moves in the horizontal plane; gravity acts along -z, which the revolute joints carry.
-        physics.gravity = Vector::new(0.0, 0.0, -9.81);
-        physics.integration_parameters.dt = scene.dt as Real;
-        // rapier rebuilds a multibody's dense mass matrix on every solver
-        // iteration (cubic in the joint count); one iteration with stiff
-        // implicit motors tracks as well as four and costs a quarter.
-        physics.integration_parameters.num_solver_iterations = 1;
-
-        let base = Pose2::new(scene.task.start, scene.task.start_direction);
-        let options = UrdfLoaderOptions {
-            create_colliders_from_collision_shapes: true,
-            make_roots_fixed: true,
-            shift: pose_to_glam(&base),
-            ..Default::default()
-        };
-        let (urdf_robot, raw) =
-            UrdfRobot::from_file(urdf, options, None).map_err(|e| SimError::Urdf {
-                path: path.clone(),
-                message: format!("{e:#}"),
-            })?;
-        let link_names: Vec<String> = urdf_robot
-            .links
-            .iter()
-            .map(|l| raw.links[l.urdf_link_index].name.clone())
-            .collect();
-        let joint_names: Vec<String> = urdf_robot
-            .joints
-            .iter()
-            .map(|j| raw.joints[j.source_urdf_joint_index()].name.clone())
-            .collect();
-        let handles = urdf_robot.insert_using_multibody_joints(
-            &mut physics.bodies,
-            &mut physics.colliders,
-            &mut physics.multibody_joints,
-            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-        );
-
-        let missing = |what, name: &str| SimError::Missing {
-            path: path.clone(),
-            what,
-            name: name.to_string(),
-        };
-        // A resting multibody falls asleep, and new motor targets do not wake it:
-        // the snake must stay awake to follow a path that changes under it.
-        for h in &handles.links {
-            if let Some(rb) = physics.bodies.get_mut(h.body) {
-                *rb.activation_mut() = RigidBodyActivation::cannot_sleep();
-            }
-        }
-        let mut links = Vec::with_capacity(robot.links.len());
-        for l in &robot.links {
-            let i = link_names
-                .iter()
-                .position(|n| n == &l.name)
-                .ok_or_else(|| missing("link", &l.name))?;
-            let h = &handles.links[i];
-            let collider = h
-                .colliders
-                .first()
-                .map(|c| c.handle)
-                .ok_or_else(|| missing("collision of link", &l.name))?;
-            links.push(LinkBody {
-                name: l.name.clone(),
-                body: h.body,
-                collider,
-                length: l.length,
-                radius: l.radius,
-            });
-        }
-        let joint = |name: &str, axis: JointAxis, max_force: f64| -> Result<JointBody, SimError> {
-            let i = joint_names
-                .iter()
-                .position(|n| n == name)
-                .ok_or_else(|| missing("joint", name))?;
-            let handle = handles.joints[i]
-                .joint
-                .ok_or_else(|| missing("multibody joint", name))?;
-            Ok(JointBody {
-                name: name.to_string(),
-                handle,
-                axis,
-                max_force,
-            })
-        };
-        let feed = joint(&robot.feed.name, JointAxis::LinX, robot.feed.effort)?;
-        let joints = robot
-            .joints
-            .iter()
-            .map(|j| joint(&j.name, JointAxis::AngX, j.effort))
-            .collect::<Result<Vec<_>, _>>()?;
-
-        let mut obstacles = Vec::with_capacity(scene.obstacles.len());
-        for o in &scene.obstacles {
-            let pose = pose_to_glam(&scene.pose_at(o, 0.0));
-            let body = physics
-                .bodies
-                .insert(RigidBodyBuilder::kinematic_position_based().pose(pose));
-            let builder =
-                prism(&o.shape, o.height).ok_or_else(|| SimError::Obstacle(o.name.clone()))?;
-            let collider = physics
-                .colliders
-                .insert_with_parent(builder, body, &mut physics.bodies);
-            obstacles.push(ObstacleBody {
-                name: o.name.clone(),
-                body,
-                collider,
-            });
-        }
-
+        let mut physics = physics_world(scene.dt);
+        let (links, feed, joints) = insert_snake(&mut physics, scene, robot, urdf)?;
+        let obstacles = insert_obstacles(&mut physics, scene)?;
         let mut world = Self {
             physics,
             links,
@@ -381,4 +273,139 @@ impl SimWorld {
         let b = pose.transform_point(Vector::new(link.length as Real, 0.0, 0.0));
         Some((from_glam(a), from_glam(b)))
     }
+}
+
+/// An empty physics world stepping `dt`.
+fn physics_world(dt: f64) -> PhysicsWorld {
+    let mut physics = PhysicsWorld::new();
+    // The snake moves in the horizontal plane; gravity acts along -z, which the revolute joints carry.
+    physics.gravity = Vector::new(0.0, 0.0, -9.81);
+    physics.integration_parameters.dt = dt as Real;
+    // rapier rebuilds a multibody's dense mass matrix on every solver
+    // iteration (cubic in the joint count); one iteration with stiff
+    // implicit motors tracks as well as four and costs a quarter.
+    physics.integration_parameters.num_solver_iterations = 1;
+
+    physics
+}
+
+/// The snake from its URDF as a multibody, fixed at x_start along d_start:
+/// its links, feed joint and revolute joints, matched by name to `robot`.
+fn insert_snake(
+    physics: &mut PhysicsWorld,
+    scene: &Scene,
+    robot: &SnakeModel,
+    urdf: &Path,
+) -> Result<(Vec<LinkBody>, JointBody, Vec<JointBody>), SimError> {
+    let path = urdf.display().to_string();
+    let base = Pose2::new(scene.task.start, scene.task.start_direction);
+    let options = UrdfLoaderOptions {
+        create_colliders_from_collision_shapes: true,
+        make_roots_fixed: true,
+        shift: pose_to_glam(&base),
+        ..Default::default()
+    };
+    let (urdf_robot, raw) =
+        UrdfRobot::from_file(urdf, options, None).map_err(|e| SimError::Urdf {
+            path: path.clone(),
+            message: format!("{e:#}"),
+        })?;
+    let link_names: Vec<String> = urdf_robot
+        .links
+        .iter()
+        .map(|l| raw.links[l.urdf_link_index].name.clone())
+        .collect();
+    let joint_names: Vec<String> = urdf_robot
+        .joints
+        .iter()
+        .map(|j| raw.joints[j.source_urdf_joint_index()].name.clone())
+        .collect();
+    let handles = urdf_robot.insert_using_multibody_joints(
+        &mut physics.bodies,
+        &mut physics.colliders,
+        &mut physics.multibody_joints,
+        UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+    );
+
+    let missing = |what, name: &str| SimError::Missing {
+        path: path.clone(),
+        what,
+        name: name.to_string(),
+    };
+    // A resting multibody falls asleep, and new motor targets do not wake it:
+    // the snake must stay awake to follow a path that changes under it.
+    for h in &handles.links {
+        if let Some(rb) = physics.bodies.get_mut(h.body) {
+            *rb.activation_mut() = RigidBodyActivation::cannot_sleep();
+        }
+    }
+    let mut links = Vec::with_capacity(robot.links.len());
+    for l in &robot.links {
+        let i = link_names
+            .iter()
+            .position(|n| n == &l.name)
+            .ok_or_else(|| missing("link", &l.name))?;
+        let h = &handles.links[i];
+        let collider = h
+            .colliders
+            .first()
+            .map(|c| c.handle)
+            .ok_or_else(|| missing("collision of link", &l.name))?;
+        links.push(LinkBody {
+            name: l.name.clone(),
+            body: h.body,
+            collider,
+            length: l.length,
+            radius: l.radius,
+        });
+    }
+    let joint = |name: &str, axis: JointAxis, max_force: f64| -> Result<JointBody, SimError> {
+        let i = joint_names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| missing("joint", name))?;
+        let handle = handles.joints[i]
+            .joint
+            .ok_or_else(|| missing("multibody joint", name))?;
+        Ok(JointBody {
+            name: name.to_string(),
+            handle,
+            axis,
+            max_force,
+        })
+    };
+    let feed = joint(&robot.feed.name, JointAxis::LinX, robot.feed.effort)?;
+    let joints = robot
+        .joints
+        .iter()
+        .map(|j| joint(&j.name, JointAxis::AngX, j.effort))
+        .collect::<Result<Vec<_>, _>>()?;
+
+    Ok((links, feed, joints))
+}
+
+/// Every obstacle as a kinematic prism at its pose at t = 0.
+fn insert_obstacles(
+    physics: &mut PhysicsWorld,
+    scene: &Scene,
+) -> Result<Vec<ObstacleBody>, SimError> {
+    let mut obstacles = Vec::with_capacity(scene.obstacles.len());
+    for o in &scene.obstacles {
+        let pose = pose_to_glam(&scene.pose_at(o, 0.0));
+        let body = physics
+            .bodies
+            .insert(RigidBodyBuilder::kinematic_position_based().pose(pose));
+        let builder =
+            prism(&o.shape, o.height).ok_or_else(|| SimError::Obstacle(o.name.clone()))?;
+        let collider = physics
+            .colliders
+            .insert_with_parent(builder, body, &mut physics.bodies);
+        obstacles.push(ObstacleBody {
+            name: o.name.clone(),
+            body,
+            collider,
+        });
+    }
+
+    Ok(obstacles)
 }

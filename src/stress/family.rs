@@ -13,6 +13,7 @@
 //! the goal makes a scene where nothing could do better, which tests nothing.
 //! The `blocked` family closes the way on purpose for an interval.
 
+use crate::named::Named;
 use std::fmt::Write as _;
 
 use rand::rngs::StdRng;
@@ -100,19 +101,16 @@ impl Family {
     }
 }
 
-impl std::str::FromStr for Family {
-    type Err = String;
+impl Named for Family {
+    const WHAT: &'static str = "family";
+    const CHOICES: &'static [Self] = &Family::ALL;
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        Family::ALL
-            .into_iter()
-            .find(|f| f.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Family::ALL.iter().map(|f| f.name()).collect();
-                format!("unknown family `{s}`: use one of {}", names.join(", "))
-            })
+    fn name(self) -> &'static str {
+        Family::name(self)
     }
 }
+
+crate::from_str_by_name!(Family);
 
 /// One generated scene: its name, family and scene-file text (millimetres).
 #[derive(Debug, Clone)]

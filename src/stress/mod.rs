@@ -31,10 +31,10 @@ use rand::{Rng, SeedableRng};
 pub use family::{Family, GeneratedScene, generate};
 
 use crate::planner::validity::check_path;
-use crate::planner::{BaselineParams, GtvpPlanner, PathPlanner, PlannerKind, PlanningProblem};
+use crate::planner::{BaselineParams, ParamError, PathPlanner, PlannerKind, PlanningProblem};
 use crate::robot::SnakeModel;
-use crate::scene::Scene;
-use crate::sim::run::{Observer, RunOptions, StepView, run};
+use crate::scene::{Scene, Setup};
+use crate::sim::run::{Observer, RunError, RunOptions, StepView, run};
 
 /// The tip is "at x_end" within this (m).
 pub const AT_END: f64 = 0.005;
@@ -167,7 +167,7 @@ pub fn stress(
                     options.duration,
                     &urdf_text,
                 );
-                let outcome = evaluate(&generated, &robot, options);
+                let outcome = evaluate(&generated, &robot, &urdf, options);
                 on_done(&outcome);
                 outcome
             })
@@ -203,6 +203,7 @@ fn write_failures(outcomes: &[SceneOutcome], out: &Path) -> Result<(), StressErr
 pub fn evaluate(
     generated: &GeneratedScene,
     robot: &SnakeModel,
+    urdf: &Path,
     options: &StressOptions,
 ) -> SceneOutcome {
     let started = Instant::now();
@@ -218,8 +219,8 @@ pub fn evaluate(
         text: generated.text.clone(),
     };
     let path = options.out.join(format!("{}.toml", generated.name));
-    let scene = match Scene::from_str(&generated.text, &path) {
-        Ok(scene) => scene,
+    let setup = match Scene::from_str(&generated.text, &path) {
+        Ok(scene) => Setup::with_robot(scene, robot.clone(), urdf.to_path_buf()),
         Err(e) => {
             outcome
                 .failures
@@ -227,12 +228,13 @@ pub fn evaluate(
             return outcome;
         }
     };
+    let scene = &setup.scene;
     outcome.obstacles = scene.obstacles.len();
     let mut rng = StdRng::seed_from_u64(options.seed ^ 0x5EED ^ generated.index as u64);
     let n = options.instants;
     for j in 0..n {
         let t = scene.duration * (j as f64 + rng.gen_range(0.0..1.0)) / n as f64;
-        match check_instant(&scene, robot, t) {
+        match check_instant(&setup, t) {
             Ok(instant) => {
                 if instant.reference_found && !instant.gtvp_valid {
                     outcome.failures.push(format!(
@@ -241,9 +243,13 @@ pub fn evaluate(
                 }
                 if instant.silent_violation {
                     outcome.failures.push(format!(
-                        "t = {t:.2} s: the path certified {:.2} mm but the dense check measures {:.2} mm",
-                        instant.certified_clearance.unwrap_or(f64::NAN) * 1e3,
-                        instant.dense_clearance.unwrap_or(f64::NAN) * 1e3
+                        "t = {t:.2} s: the path certified {} but the dense check measures {}",
+                        scene
+                            .units
+                            .length(instant.certified_clearance.unwrap_or(f64::NAN)),
+                        scene
+                            .units
+                            .length(instant.dense_clearance.unwrap_or(f64::NAN))
                     ));
                 }
                 outcome.instants.push(instant);
@@ -251,9 +257,9 @@ pub fn evaluate(
             Err(e) => outcome.failures.push(format!("t = {t:.2} s: {e}")),
         }
     }
-    match run_scene(&scene, options) {
+    match run_scene(&setup) {
         Ok(r) => {
-            run_failures(&r, &scene, &mut outcome.failures);
+            run_failures(&r, scene, &mut outcome.failures);
             outcome.run = Some(r);
         }
         Err(e) => outcome.failures.push(format!("the run failed: {e}")),
@@ -268,10 +274,10 @@ fn run_failures(r: &RunOutcome, scene: &Scene, failures: &mut Vec<String>) {
     }
     if r.below_safety_steps > 0 {
         failures.push(format!(
-            "{} steps below the safety distance {:.1} mm (closest {:.1} mm at t = {:.2} s)",
+            "{} steps below the safety distance {} (closest {} at t = {:.2} s)",
             r.below_safety_steps,
-            scene.task.safety_distance * 1e3,
-            r.min_clearance * 1e3,
+            scene.units.length(scene.task.safety_distance),
+            scene.units.length(r.min_clearance),
             r.min_clearance_t
         ));
     }
@@ -281,18 +287,17 @@ fn run_failures(r: &RunOutcome, scene: &Scene, failures: &mut Vec<String>) {
 }
 
 /// The completeness check at one instant.
-pub fn check_instant(scene: &Scene, robot: &SnakeModel, t: f64) -> Result<InstantOutcome, String> {
-    let params = scene.planner_params_for(robot);
-    let margin = params.margin;
-    let problem = scene.problem_at(t);
+pub fn check_instant(setup: &Setup, t: f64) -> Result<InstantOutcome, ParamError> {
+    let margin = setup.params.margin;
+    let problem = setup.scene.problem_at(t);
     let reference_found = REFERENCE_SEEDS.iter().try_fold(false, |found, &seed| {
         if found {
             return Ok(true);
         }
-        let mut planner = PlannerKind::RrtStar.build(&params, &BaselineParams::default(), seed)?;
-        Ok::<bool, String>(valid(&planner.plan(&problem, 0.0).pieces, &problem, margin))
+        let mut planner = setup.planner(PlannerKind::RrtStar, &BaselineParams::default(), seed)?;
+        Ok::<bool, ParamError>(valid(&planner.plan(&problem, 0.0).pieces, &problem, margin))
     })?;
-    let mut gtvp = GtvpPlanner::new(params)?;
+    let mut gtvp = setup.gtvp()?;
     let started = Instant::now();
     let plan = PathPlanner::plan(&mut gtvp, &problem, 0.0);
     let gtvp_plan_us = started.elapsed().as_secs_f64() * 1e6;
@@ -355,7 +360,8 @@ impl Observer for Watch {
     }
 }
 
-fn run_scene(scene: &Scene, options: &StressOptions) -> Result<RunOutcome, String> {
+fn run_scene(setup: &Setup) -> Result<RunOutcome, RunError> {
+    let scene = &setup.scene;
     let mut watch = Watch {
         safety: scene.task.safety_distance,
         end: scene.task.end,
@@ -364,11 +370,7 @@ fn run_scene(scene: &Scene, options: &StressOptions) -> Result<RunOutcome, Strin
         feasible_steps: 0,
         at_end_steps: 0,
     };
-    let run_options = RunOptions {
-        robot: Some(options.robot.clone()),
-        ..RunOptions::default()
-    };
-    let s = run(scene, &run_options, &mut [&mut watch]).map_err(|e| e.to_string())?;
+    let s = run(setup, &RunOptions::default(), &mut [&mut watch])?;
     Ok(RunOutcome {
         min_clearance: s.min_clearance.value,
         min_clearance_t: s.min_clearance.t,

@@ -6,15 +6,18 @@
 
 use gtvp::geometry::Vec2;
 use gtvp::planner::{Bezier, GtvpPlanner, Obstacle, Plan};
-use gtvp::robot::SnakeModel;
-use gtvp::scene::Scene;
+use gtvp::scene::{Scene, Setup};
+
+/// The scene with its robot and the planner parameters that robot implies.
+pub fn setup(name: &str) -> Setup {
+    Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"))
+}
 
 /// The scene with the planner its robot implies.
 pub fn scene_and_planner(name: &str) -> (Scene, GtvpPlanner) {
-    let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
-    let robot = SnakeModel::load(&scene.robot_urdf).unwrap_or_else(|e| panic!("{e}"));
-    let params = scene.planner_params_for(&robot);
-    (scene, GtvpPlanner::new(params).expect("valid parameters"))
+    let setup = setup(name);
+    let planner = setup.gtvp().expect("valid parameters");
+    (setup.scene, planner)
 }
 
 /// The independent distance and dense samples live in the library (used by

@@ -18,8 +18,9 @@
 //! obstacles with exact distances. A path that fails is not returned.
 //!
 //! Limitations: the sampling region is the problem's bounds, so a detour
-//! outside them is never found. Neighbour queries are linear scans, which is
-//! fine for the few thousand nodes these trees grow here.
+//! outside them is never found. RRT finds nearest nodes with a k-d tree (it
+//! also grows the guided fallback's corridors); RRT* scans its few thousand
+//! nodes linearly, which is fine at its fixed sample budget.
 
 mod rrt;
 mod rrt_connect;
@@ -30,7 +31,9 @@ use rand::rngs::StdRng;
 
 use super::bezier::Bezier;
 use super::interface::PathPlanner;
+use super::kind::PlannerKind;
 use super::outcome::{Continuity, Infeasibility, Metrics, Plan, PlanMethod, PlanStatus};
+use super::params::{ParamError, PlannerParams, Range};
 use super::problem::{Bounds, PlanningProblem};
 use super::validity::{Checker, check_path, problem_fault};
 use crate::geometry::Vec2;
@@ -68,25 +71,23 @@ impl Default for BaselineParams {
 }
 
 impl BaselineParams {
-    pub fn validate(&self) -> Result<(), String> {
-        if let Some(r) = self.range
-            && !(r > 0.0 && r.is_finite())
-        {
-            return Err("`range` must be a positive length".into());
+    pub const RANGE: Range = Range::positive("range");
+    pub const CONNECT_STEP: Range = Range::positive("connect_step");
+    pub const GOAL_BIAS: Range = Range::between("goal_bias", 0.0, 1.0).below_max();
+    pub const MAX_SAMPLES: Range = Range::between("max_samples", 1.0, 10_000_000.0);
+    pub const STAR_SAMPLES: Range = Range::between("star_samples", 1.0, 10_000_000.0);
+    pub const REWIRE_FACTOR: Range = Range::at_least("rewire_factor", 1.0);
+
+    /// Check every field against its range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if let Some(r) = self.range {
+            Self::RANGE.check(r)?;
         }
-        if !(self.connect_step > 0.0 && self.connect_step.is_finite()) {
-            return Err("`connect_step` must be a positive length".into());
-        }
-        if !(0.0..1.0).contains(&self.goal_bias) {
-            return Err("`goal_bias` must be in [0, 1)".into());
-        }
-        if self.max_samples == 0 || self.star_samples == 0 {
-            return Err("sample budgets must be positive".into());
-        }
-        if !(self.rewire_factor >= 1.0 && self.rewire_factor.is_finite()) {
-            return Err("`rewire_factor` must be at least 1".into());
-        }
-        Ok(())
+        Self::CONNECT_STEP.check(self.connect_step)?;
+        Self::GOAL_BIAS.check(self.goal_bias)?;
+        Self::MAX_SAMPLES.check(self.max_samples as f64)?;
+        Self::STAR_SAMPLES.check(self.star_samples as f64)?;
+        Self::REWIRE_FACTOR.check(self.rewire_factor)
     }
 
     /// The edge length for `bounds`.
@@ -103,14 +104,72 @@ fn sample(bounds: &Bounds, rng: &mut StdRng) -> Vec2 {
     )
 }
 
-/// `from` moved towards `to` by at most `range`.
-fn steer(from: Vec2, to: Vec2, range: f64) -> Vec2 {
-    let d = to - from;
-    let n = d.norm();
-    if n <= range {
-        to
-    } else {
-        from + d * (range / n)
+/// One search: the problem, the validity checker of its margin and the
+/// settings (OMPL's problem definition and space information), with the
+/// tree-growing steps RRT and RRT* share.
+struct Search<'a> {
+    problem: &'a PlanningProblem,
+    checker: &'a Checker<'a>,
+    params: &'a BaselineParams,
+    /// Longest edge (m).
+    range: f64,
+}
+
+impl<'a> Search<'a> {
+    fn new(
+        problem: &'a PlanningProblem,
+        checker: &'a Checker<'a>,
+        params: &'a BaselineParams,
+    ) -> Self {
+        Self {
+            problem,
+            checker,
+            params,
+            range: params.range_for(&problem.bounds),
+        }
+    }
+
+    /// The extend step: `from` moved towards `q` by at most `range`, when
+    /// that moves it and the edge is free.
+    fn extend(&self, from: Vec2, q: Vec2) -> Option<Vec2> {
+        let d = q - from;
+        let n = d.norm();
+        let new = if n <= self.range {
+            q
+        } else {
+            from + d * (self.range / n)
+        };
+        ((new - from).norm_squared() > 0.0 && self.checker.segment_free(from, new)).then_some(new)
+    }
+
+    /// x_end is within `range` of `p` along a free edge.
+    fn sees_goal(&self, p: Vec2) -> bool {
+        let goal = self.problem.end;
+        (goal - p).norm() <= self.range && self.checker.segment_free(p, goal)
+    }
+
+    /// The path from the root to `leaf` through `parent` links, then x_end.
+    fn path_to_goal(&self, points: &[Vec2], parent: &[usize], leaf: usize) -> Vec<Vec2> {
+        let mut path = vec![points[leaf]];
+        let mut i = leaf;
+        while parent[i] != i {
+            i = parent[i];
+            path.push(points[i]);
+        }
+        path.reverse();
+        if points[leaf] != self.problem.end {
+            path.push(self.problem.end);
+        }
+        path
+    }
+
+    /// A goal-biased sample.
+    fn sample(&self, rng: &mut StdRng) -> Vec2 {
+        if rng.gen_bool(self.params.goal_bias) {
+            self.problem.end
+        } else {
+            sample(&self.problem.bounds, rng)
+        }
     }
 }
 
@@ -126,18 +185,6 @@ fn nearest(points: &[Vec2], q: Vec2) -> usize {
     best.1
 }
 
-/// The path from the root to `leaf` through `parent` links.
-fn trace_back(points: &[Vec2], parent: &[usize], leaf: usize) -> Vec<Vec2> {
-    let mut path = vec![points[leaf]];
-    let mut i = leaf;
-    while parent[i] != i {
-        i = parent[i];
-        path.push(points[i]);
-    }
-    path.reverse();
-    path
-}
-
 /// A corridor from x_start to x_end for GTVP's guided fallback: RRT's path
 /// (every edge exact against the checker's margin), shortcut greedily.
 pub(crate) fn corridor(
@@ -146,7 +193,7 @@ pub(crate) fn corridor(
     params: &BaselineParams,
     rng: &mut StdRng,
 ) -> Result<Vec<Vec2>, Infeasibility> {
-    rrt::search(problem, checker, params, rng).map(|path| shortcut(&path, checker))
+    rrt::search(&Search::new(problem, checker, params), rng).map(|path| shortcut(&path, checker))
 }
 
 /// Greedy shortcutting: from each kept point, jump to the farthest later
@@ -174,6 +221,17 @@ pub enum Algorithm {
     RrtStar,
 }
 
+impl Algorithm {
+    /// The algorithm's entry in the one list of planners.
+    pub fn kind(self) -> PlannerKind {
+        match self {
+            Algorithm::Rrt => PlannerKind::Rrt,
+            Algorithm::RrtConnect => PlannerKind::RrtConnect,
+            Algorithm::RrtStar => PlannerKind::RrtStar,
+        }
+    }
+}
+
 /// A sampling planner: its algorithm, settings and seeded generator, which
 /// it carries from plan to plan (a run with the same seed repeats).
 #[derive(Debug, Clone)]
@@ -185,12 +243,8 @@ pub struct SamplingPlanner {
 }
 
 impl PathPlanner for SamplingPlanner {
-    fn name(&self) -> &str {
-        match self.algorithm {
-            Algorithm::Rrt => "rrt",
-            Algorithm::RrtConnect => "rrt-connect",
-            Algorithm::RrtStar => "rrt-star",
-        }
+    fn name(&self) -> &'static str {
+        self.algorithm.kind().name()
     }
 
     fn plan(&mut self, problem: &PlanningProblem, extra_margin: f64) -> Plan {
@@ -199,11 +253,12 @@ impl PathPlanner for SamplingPlanner {
             return refusal(margin, why);
         }
         let checker = Checker::new(problem, margin);
-        let (params, rng) = (&self.params, &mut self.rng);
+        let search = Search::new(problem, &checker, &self.params);
+        let rng = &mut self.rng;
         let found = match self.algorithm {
-            Algorithm::Rrt => rrt::search(problem, &checker, params, rng),
-            Algorithm::RrtConnect => rrt_connect::search(problem, &checker, params, rng),
-            Algorithm::RrtStar => rrt_star::search(problem, &checker, params, rng),
+            Algorithm::Rrt => rrt::search(&search, rng),
+            Algorithm::RrtConnect => rrt_connect::search(&search, rng),
+            Algorithm::RrtStar => rrt_star::search(&search, rng),
         };
         finish(problem, margin, found)
     }
@@ -219,11 +274,9 @@ impl SamplingPlanner {
         margin: f64,
         params: BaselineParams,
         seed: u64,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, ParamError> {
         params.validate()?;
-        if !(margin > 0.0 && margin.is_finite()) {
-            return Err("`margin` must be a positive length".into());
-        }
+        PlannerParams::MARGIN.check(margin)?;
         Ok(Self {
             algorithm,
             margin,
@@ -289,13 +342,4 @@ fn finish(problem: &PlanningProblem, margin: f64, found: Result<Vec<Vec2>, Infea
 
 fn refusal(margin: f64, why: Infeasibility) -> Plan {
     Plan::refused(PlanMethod::Sampling, margin, vec![], why, f64::NAN)
-}
-
-/// Draw a goal-biased sample.
-fn biased_sample(problem: &PlanningProblem, bias: f64, rng: &mut StdRng) -> Vec2 {
-    if rng.gen_bool(bias) {
-        problem.end
-    } else {
-        sample(&problem.bounds, rng)
-    }
 }

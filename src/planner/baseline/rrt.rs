@@ -8,53 +8,40 @@ use rand::rngs::StdRng;
 use kdtree::KdTree;
 use kdtree::distance::squared_euclidean;
 
-use super::{BaselineParams, biased_sample, steer, trace_back};
+use super::Search;
 use crate::geometry::Vec2;
 use crate::planner::outcome::Infeasibility;
-use crate::planner::problem::PlanningProblem;
-use crate::planner::validity::Checker;
 
 /// Grow the tree until x_end is reached or the samples run out.
-pub(super) fn search(
-    problem: &PlanningProblem,
-    checker: &Checker<'_>,
-    params: &BaselineParams,
-    rng: &mut StdRng,
-) -> Result<Vec<Vec2>, Infeasibility> {
-    let range = params.range_for(&problem.bounds);
-    let goal = problem.end;
-    let mut points = vec![problem.start];
+pub(super) fn search(s: &Search<'_>, rng: &mut StdRng) -> Result<Vec<Vec2>, Infeasibility> {
+    let start = s.problem.start;
+    let mut points = vec![start];
     let mut parent = vec![0usize];
     // Nearest-node queries by k-d tree: the search's cost grows as n log n, not n^2.
     let mut tree: KdTree<f64, usize, [f64; 2]> = KdTree::with_capacity(2, 64);
-    let _ = tree.add([problem.start.x, problem.start.y], 0);
-    if (goal - problem.start).norm() <= range && checker.segment_free(problem.start, goal) {
-        return Ok(vec![problem.start, goal]);
+    let _ = tree.add([start.x, start.y], 0);
+    if s.sees_goal(start) {
+        return Ok(vec![start, s.problem.end]);
     }
-    for _ in 0..params.max_samples {
-        let q = biased_sample(problem, params.goal_bias, rng);
+    for _ in 0..s.params.max_samples {
+        let q = s.sample(rng);
         let near = match tree.nearest(&[q.x, q.y], 1, &squared_euclidean) {
             Ok(found) => found.first().map_or(0, |(_, i)| **i),
             Err(_) => continue,
         };
-        let new = steer(points[near], q, range);
-        if (new - points[near]).norm_squared() == 0.0 || !checker.segment_free(points[near], new) {
+        let Some(new) = s.extend(points[near], q) else {
             continue;
-        }
+        };
         points.push(new);
         parent.push(near);
         let leaf = points.len() - 1;
         let _ = tree.add([new.x, new.y], leaf);
-        if (goal - new).norm() <= range && checker.segment_free(new, goal) {
-            let mut path = trace_back(&points, &parent, leaf);
-            if new != goal {
-                path.push(goal);
-            }
-            return Ok(path);
+        if s.sees_goal(new) {
+            return Ok(s.path_to_goal(&points, &parent, leaf));
         }
     }
     Err(Infeasibility {
         blocking: vec![],
-        reason: format!("RRT found no path in {} samples", params.max_samples),
+        reason: format!("RRT found no path in {} samples", s.params.max_samples),
     })
 }

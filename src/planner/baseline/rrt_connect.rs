@@ -20,22 +20,16 @@ use std::cell::RefCell;
 use rand::Rng;
 use rand::rngs::StdRng;
 
-use super::BaselineParams;
+use super::Search;
 use crate::geometry::Vec2;
 use crate::planner::outcome::Infeasibility;
-use crate::planner::problem::PlanningProblem;
-use crate::planner::validity::Checker;
 
 /// Searches per plan when the meeting edge is not free.
 const RETRIES: usize = 8;
 
 /// Run the crate's search; again, with the generator moved on, when the meeting edge is not free.
-pub(super) fn search(
-    problem: &PlanningProblem,
-    checker: &Checker<'_>,
-    params: &BaselineParams,
-    rng: &mut StdRng,
-) -> Result<Vec<Vec2>, Infeasibility> {
+pub(super) fn search(s: &Search<'_>, rng: &mut StdRng) -> Result<Vec<Vec2>, Infeasibility> {
+    let (problem, checker, params) = (s.problem, s.checker, s.params);
     let step = params.connect_step;
     let point_margin = (checker.margin().powi(2) + step * step / 4.0).sqrt();
     let bounds = problem.bounds;

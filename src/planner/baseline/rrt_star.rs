@@ -10,11 +10,9 @@
 
 use rand::rngs::StdRng;
 
-use super::{BaselineParams, biased_sample, nearest, steer, trace_back};
+use super::{Search, nearest};
 use crate::geometry::Vec2;
 use crate::planner::outcome::Infeasibility;
-use crate::planner::problem::PlanningProblem;
-use crate::planner::validity::Checker;
 
 /// The growing tree: points, parents (the root is its own), cost from the root, children.
 struct Tree {
@@ -53,13 +51,8 @@ impl Tree {
 }
 
 /// Draw `star_samples` samples, then return the cheapest path to x_end.
-pub(super) fn search(
-    problem: &PlanningProblem,
-    checker: &Checker<'_>,
-    params: &BaselineParams,
-    rng: &mut StdRng,
-) -> Result<Vec<Vec2>, Infeasibility> {
-    let range = params.range_for(&problem.bounds);
+pub(super) fn search(s: &Search<'_>, rng: &mut StdRng) -> Result<Vec<Vec2>, Infeasibility> {
+    let (problem, checker, params, range) = (s.problem, s.checker, s.params, s.range);
     let gamma = params.rewire_factor
         * 2.0
         * 1.5f64.sqrt()
@@ -76,21 +69,17 @@ pub(super) fn search(
     let mut to_goal: Vec<usize> = Vec::new();
     let mut near: Vec<(usize, f64)> = Vec::new();
     let seen = |p: Vec2, tree: &Tree, to_goal: &mut Vec<usize>| {
-        let i = tree.points.len() - 1;
-        if (goal - p).norm() <= range && checker.segment_free(p, goal) {
-            to_goal.push(i);
+        if s.sees_goal(p) {
+            to_goal.push(tree.points.len() - 1);
         }
     };
     seen(problem.start, &tree, &mut to_goal);
     for _ in 0..params.star_samples {
-        let q = biased_sample(problem, params.goal_bias, rng);
+        let q = s.sample(rng);
         let nearest = nearest(&tree.points, q);
-        let new = steer(tree.points[nearest], q, range);
-        if (new - tree.points[nearest]).norm_squared() == 0.0
-            || !checker.segment_free(tree.points[nearest], new)
-        {
+        let Some(new) = s.extend(tree.points[nearest], q) else {
             continue;
-        }
+        };
         let n = (tree.points.len() + 1) as f64;
         let radius = range.min(gamma * (n.ln() / n).sqrt());
         near.clear();
@@ -132,9 +121,5 @@ pub(super) fn search(
             blocking: vec![],
             reason: format!("RRT* reached no path in {} samples", params.star_samples),
         })?;
-    let mut path = trace_back(&tree.points, &tree.parent, leaf);
-    if tree.points[leaf] != goal {
-        path.push(goal);
-    }
-    Ok(path)
+    Ok(s.path_to_goal(&tree.points, &tree.parent, leaf))
 }
