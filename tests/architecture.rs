@@ -261,6 +261,7 @@ fn the_functions_architecture_md_names_exist() {
         .iter()
         .any(|k| all.contains(&format!("{k}{name}")))
             || all.contains(&format!("    {name}: "))
+            || all.contains(&format!("pub {name}: "))
     };
     let mut missing = BTreeSet::new();
     // Every `Type::item` and every `name` in code spans and diagrams that looks like code.

@@ -27,7 +27,9 @@ fn untimed(v: &Value) -> Value {
     match v {
         Value::Object(m) => Value::Object(
             m.iter()
-                .filter(|(k, _)| !(k.contains("time") || k.contains("wall")))
+                .filter(|(k, _)| {
+                    !(k.contains("time") || k.contains("timing") || k.contains("wall"))
+                })
                 .map(|(k, v)| (k.clone(), untimed(v)))
                 .collect(),
         ),

@@ -24,6 +24,7 @@ fn fingerprint(s: &RunSummary) -> String {
     s.wall_seconds = 0.0;
     s.sim_seconds_per_wall_second = 0.0;
     s.plan_time_us = Default::default();
+    s.timing.clear();
     serde_json::to_string(&s).expect("serialisable")
 }
 

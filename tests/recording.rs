@@ -171,6 +171,7 @@ fn recording_does_not_change_the_run() {
             "wall_seconds",
             "sim_seconds_per_wall_second",
             "plan_time_us",
+            "timing",
         ] {
             v[k] = serde_json::Value::Null;
         }

@@ -186,4 +186,40 @@ fn reported_clearance_matches_an_independent_computation_from_the_trace() {
         "the independent check also keeps the safety distance: {overall}"
     );
     println!("6000 steps: largest difference {worst:.4} mm; minimum clearance {overall:.2} mm");
+
+    // The time budget names every part of the step once, and its parts add
+    // up to no more than the run's wall time (nothing counted twice).
+    let timing = s["timing"].as_object().expect("timing");
+    let parts: Vec<&str> = timing.keys().map(String::as_str).collect();
+    let mut want = [
+        "obstacles",
+        "planning",
+        "placing",
+        "look_ahead",
+        "controller",
+        "physics",
+        "measurement",
+        "bookkeeping",
+        "observers",
+    ];
+    want.sort();
+    let mut got = parts.clone();
+    got.sort();
+    assert_eq!(got, want);
+    for (name, p) in timing {
+        let per = p["per"].as_str().expect("per");
+        let replan = ["planning", "placing", "look_ahead"].contains(&name.as_str());
+        assert_eq!(per, if replan { "replan" } else { "step" }, "{name}");
+        let (median, p99) = (
+            p["median_us"].as_f64().unwrap_or(-1.0),
+            p["p99_us"].as_f64().unwrap_or(-1.0),
+        );
+        assert!(0.0 <= median && median <= p99, "{name}: {p}");
+    }
+    let total: f64 = timing.values().filter_map(|p| p["total_s"].as_f64()).sum();
+    let wall = s["wall_seconds"].as_f64().expect("wall_seconds");
+    assert!(
+        total > 0.0 && total <= wall,
+        "parts {total} s against wall {wall} s"
+    );
 }

@@ -66,6 +66,13 @@ pub fn summary_json(summary: &RunSummary, scene: &Scene) -> Value {
             "first_observable": e.first_observable,
             "unavoidable": e.unavoidable,
         })).collect::<Vec<_>>(),
+        "timing": summary.timing.iter().map(|p| (p.part.name().to_string(), json!({
+            "per": if p.part.per_replan() { "replan" } else { "step" },
+            "median_us": p.us.median,
+            "p99_us": p.us.p99,
+            "max_us": p.us.max,
+            "total_s": p.total_s,
+        }))).collect::<serde_json::Map<_, _>>(),
         "wall_seconds": summary.wall_seconds,
         "sim_seconds_per_wall_second": summary.sim_seconds_per_wall_second,
         "check_failures": summary.check_failures(),
@@ -224,5 +231,21 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
             summary.sim_seconds_per_wall_second, summary.wall_seconds
         ),
     );
+    for p in &summary.timing {
+        line(
+            &format!("time: {}", p.part.name()),
+            format!(
+                "median {:.1} us, p99 {:.1} us per {}; {:.3} s in all",
+                p.us.median,
+                p.us.p99,
+                if p.part.per_replan() {
+                    "replan"
+                } else {
+                    "step"
+                },
+                p.total_s
+            ),
+        );
+    }
     t
 }

@@ -179,7 +179,13 @@ impl ControllerConfig {
 #[derive(Debug, Clone)]
 pub struct ReplanReport {
     pub plan: Plan,
+    /// The replan as the controller sees it (us): the planner's calls with
+    /// the margin retries, and placing and checking the body on each plan.
     pub plan_time_us: f64,
+    /// Of that, the time inside the planner (us).
+    pub planner_us: f64,
+    /// Planning ahead on the predicted obstacles and the way-out check (us).
+    pub look_ahead_us: f64,
     pub adopted: bool,
     /// Largest key-node displacement the plan asked for (m).
     pub jump: f64,
@@ -337,13 +343,16 @@ impl Controller {
         let need = self.config.safety_distance + self.config.hold_buffer;
         self.extra_margin = (self.extra_margin - MARGIN_RELAX).max(0.0);
         let mut attempt = 0;
+        let mut planner_us = 0.0;
         let (plan, candidate, path, s_tip, clear) = loop {
+            let planning = Instant::now();
             let mut plan = self.planner.plan(problem, self.extra_margin);
             if plan.status == PlanStatus::Infeasible && self.extra_margin > 0.0 {
                 // The raise itself may be what cannot be met: fall back to the planner's own margin.
                 self.extra_margin = 0.0;
                 plan = self.planner.plan(problem, 0.0);
             }
+            planner_us += planning.elapsed().as_secs_f64() * 1e6;
             if plan.status == PlanStatus::Infeasible {
                 break (plan, None, None, 0.0, f64::NEG_INFINITY);
             }
@@ -365,11 +374,13 @@ impl Controller {
             self.extra_margin += need - clear + 0.002;
         };
         let plan_time_us = started.elapsed().as_secs_f64() * 1e6;
+        let looking = Instant::now();
         self.ahead = match self.config.adoption {
             Adoption::Checked => self.look_ahead(problem),
             Adoption::Always => None,
         };
         self.keep_the_way_out_open();
+        let look_ahead_us = looking.elapsed().as_secs_f64() * 1e6;
         let mut jump = 0.0;
         let mut adopted = false;
         let mut foreseen = false;
@@ -413,6 +424,8 @@ impl Controller {
         ReplanReport {
             plan,
             plan_time_us,
+            planner_us,
+            look_ahead_us,
             adopted,
             jump,
             body_clearance: clear,

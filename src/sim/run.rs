@@ -63,6 +63,74 @@ pub enum RunError {
     Motion(String),
 }
 
+/// The parts of a physics step the time budget splits it into, in order.
+/// `planning`, `placing` and `look_ahead` happen on replan steps only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Part {
+    /// Obstacles to their motion law at t (kinematic bodies, the problem).
+    Obstacles,
+    /// Inside the planner, margin retries included.
+    Planning,
+    /// Placing the body on each plan and checking it; adopting.
+    Placing,
+    /// Planning ahead on the predicted obstacles, the way-out check.
+    LookAhead,
+    /// The controller's advance: forecast, mode, joint targets, motor commands.
+    Controller,
+    /// The rapier step.
+    Physics,
+    /// Measuring the simulated bodies (parry3d), the joints, divergence.
+    Measurement,
+    /// The summary's bookkeeping.
+    Bookkeeping,
+    /// Trace writer, recorder, progress bar.
+    Observers,
+}
+
+impl Part {
+    pub const ALL: [Part; 9] = [
+        Part::Obstacles,
+        Part::Planning,
+        Part::Placing,
+        Part::LookAhead,
+        Part::Controller,
+        Part::Physics,
+        Part::Measurement,
+        Part::Bookkeeping,
+        Part::Observers,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Obstacles => "obstacles",
+            Part::Planning => "planning",
+            Part::Placing => "placing",
+            Part::LookAhead => "look_ahead",
+            Part::Controller => "controller",
+            Part::Physics => "physics",
+            Part::Measurement => "measurement",
+            Part::Bookkeeping => "bookkeeping",
+            Part::Observers => "observers",
+        }
+    }
+
+    /// Timed on replan steps only.
+    pub fn per_replan(self) -> bool {
+        matches!(self, Part::Planning | Part::Placing | Part::LookAhead)
+    }
+}
+
+/// Where the wall time of a run went, for one part of the step.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PartTime {
+    pub part: Part,
+    /// Per physics step, or per replan for the replan's parts (us).
+    pub us: Stats,
+    /// Over the whole run (s).
+    pub total_s: f64,
+}
+
 /// Everything an observer may read about one physics step.
 pub struct StepView<'a> {
     pub scene: &'a Scene,
@@ -165,6 +233,8 @@ pub struct RunSummary {
     pub diverged_at: Option<f64>,
     /// Moments when no command could keep the safety distance in the forecast.
     pub unavoidable: Vec<Unavoidable>,
+    /// The time budget: where the wall time went, part by part.
+    pub timing: Vec<PartTime>,
     pub wall_seconds: f64,
     pub sim_seconds_per_wall_second: f64,
 }
@@ -345,24 +415,37 @@ impl<'a> Run<'a> {
         })
     }
 
-    /// One physics step, as a list of stages.
+    /// One physics step, as a list of stages, each timed.
     fn step(&mut self, step: usize, observers: &mut [&mut dyn Observer]) -> Result<Flow, RunError> {
         let t = step as f64 * self.scene.dt;
+        let mut clock = Clock::start();
         if let Some(fault) = self.scene.motion_fault(t) {
             return Err(RunError::Motion(fault));
         }
         self.world.move_obstacles(self.scene, t);
+        clock.lap(&mut self.summary, Part::Obstacles);
         let report = self.replan_if_due(step, t);
+        if let Some(r) = &report {
+            self.summary.time(Part::Planning, r.planner_us);
+            self.summary
+                .time(Part::Placing, r.plan_time_us - r.planner_us);
+            self.summary.time(Part::LookAhead, r.look_ahead_us);
+            clock.skip();
+        }
         let targets = self.drive_motors(t);
+        clock.lap(&mut self.summary, Part::Controller);
         self.world.step(t)?;
+        clock.lap(&mut self.summary, Part::Physics);
         let m = measure(&self.world, &self.shapes);
         self.read_joints();
         if self.diverged(&m) {
             self.summary.diverged_at(t);
             return Ok(Flow::Diverged);
         }
+        clock.lap(&mut self.summary, Part::Measurement);
         self.summary
             .step(t, &m, (&self.actual, &targets), &self.controller);
+        clock.lap(&mut self.summary, Part::Bookkeeping);
         let view = StepView {
             scene: self.scene,
             step,
@@ -378,6 +461,7 @@ impl<'a> Run<'a> {
         for o in observers.iter_mut() {
             o.on_step(&view);
         }
+        clock.lap(&mut self.summary, Part::Observers);
         Ok(Flow::Continue)
     }
 
@@ -430,6 +514,27 @@ impl<'a> Run<'a> {
     }
 }
 
+/// Laps of one step's stages.
+struct Clock(Instant);
+
+impl Clock {
+    fn start() -> Self {
+        Self(Instant::now())
+    }
+
+    /// The time since the last lap goes to `part`.
+    fn lap(&mut self, summary: &mut SummaryBuilder<'_>, part: Part) {
+        let now = Instant::now();
+        summary.time(part, (now - self.0).as_secs_f64() * 1e6);
+        self.0 = now;
+    }
+
+    /// A stage timed on its own (the replan reports its parts).
+    fn skip(&mut self) {
+        self.0 = Instant::now();
+    }
+}
+
 /// Largest violation of a joint limit (rad; 0 or less when all are within).
 fn joint_limit_excess(actual: &[f64], robot: &SnakeModel) -> f64 {
     actual[1..]
@@ -446,6 +551,9 @@ struct SummaryBuilder<'a> {
     robot: &'a SnakeModel,
     summary: RunSummary,
     plan_times: Vec<f64>,
+    /// Per part of [`Part::ALL`], the times of each step or replan (us; f32
+    /// keeps a run of MAX_STEPS within a few hundred MB).
+    times: Vec<Vec<f32>>,
     error_sq: f64,
     error_n: usize,
 }
@@ -496,6 +604,7 @@ impl<'a> SummaryBuilder<'a> {
             clamped_steps: 0,
             diverged_at: None,
             unavoidable: vec![],
+            timing: vec![],
             wall_seconds: 0.0,
             sim_seconds_per_wall_second: 0.0,
         };
@@ -504,6 +613,16 @@ impl<'a> SummaryBuilder<'a> {
             robot: &setup.robot,
             summary,
             plan_times: Vec::with_capacity(steps / every + 1),
+            times: Part::ALL
+                .iter()
+                .map(|p| {
+                    Vec::with_capacity(if p.per_replan() {
+                        steps / every + 1
+                    } else {
+                        steps
+                    })
+                })
+                .collect(),
             error_sq: 0.0,
             error_n: 0,
         }
@@ -517,6 +636,13 @@ impl<'a> SummaryBuilder<'a> {
             s.infeasible_ticks += 1;
         } else if !r.adopted {
             s.rejected_ticks += 1;
+        }
+    }
+
+    /// `us` microseconds spent in `part`.
+    fn time(&mut self, part: Part, us: f64) {
+        if let Some(i) = Part::ALL.iter().position(|p| *p == part) {
+            self.times[i].push(us as f32);
         }
     }
 
@@ -585,6 +711,18 @@ impl<'a> SummaryBuilder<'a> {
         } else {
             0.0
         };
+        s.timing = Part::ALL
+            .iter()
+            .zip(&self.times)
+            .map(|(&part, v)| {
+                let us: Vec<f64> = v.iter().map(|&x| f64::from(x)).collect();
+                PartTime {
+                    part,
+                    us: Stats::of(&us),
+                    total_s: us.iter().sum::<f64>() * 1e-6,
+                }
+            })
+            .collect();
         s.wall_seconds = wall_seconds;
         s.sim_seconds_per_wall_second = s.duration / wall_seconds.max(1e-9);
         s
