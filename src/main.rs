@@ -137,6 +137,10 @@ struct SceneArgs {
     /// Do not record.
     #[arg(long)]
     no_record: bool,
+    /// Pace the simulation to wall-clock time (times FACTOR, 1 by default) so a
+    /// person can watch it in a viewer; off by default.
+    #[arg(long, num_args = 0..=1, default_missing_value = "1.0", value_name = "FACTOR")]
+    realtime: Option<f64>,
 }
 
 #[derive(Args)]
@@ -468,6 +472,21 @@ impl Observer for Progress {
     }
 }
 
+/// Holds the run back to wall-clock time times `factor` (`--realtime`).
+struct Pacer {
+    factor: f64,
+    started: std::time::Instant,
+}
+
+impl Observer for Pacer {
+    fn on_step(&mut self, v: &StepView<'_>) {
+        let due = std::time::Duration::from_secs_f64(v.t / self.factor);
+        if let Some(wait) = due.checked_sub(self.started.elapsed()) {
+            std::thread::sleep(wait);
+        }
+    }
+}
+
 /// `gtvp scene`: run the scene with its observers, then the summary and the check.
 fn simulate(args: SceneArgs) -> Result<ExitCode> {
     let setup = args.scene.load()?;
@@ -491,7 +510,18 @@ fn simulate(args: SceneArgs) -> Result<ExitCode> {
             options.planner,
         ))),
     };
-    let s = run_observed(&setup, &options, &sink, args.trace.as_deref(), args.quiet)?;
+    if let Some(f) = args.realtime
+        && !(f.is_finite() && f > 0.0)
+    {
+        bail!("--realtime {f}: must be a positive factor of real time");
+    }
+    let s = run_observed(
+        &setup,
+        &options,
+        &sink,
+        args.trace.as_deref(),
+        (args.quiet, args.realtime),
+    )?;
     if let Some(p) = &args.summary {
         let json = gtvp::export::summary::summary_json(&s, &setup.scene);
         std::fs::write(p, serde_json::to_string_pretty(&json)?)
@@ -523,7 +553,7 @@ fn run_observed(
     options: &RunOptions,
     sink: &Option<Sink>,
     trace: Option<&Path>,
-    quiet: bool,
+    (quiet, realtime): (bool, Option<f64>),
 ) -> Result<RunSummary> {
     let scene = &setup.scene;
     let mut recorder = sink.as_ref().map(|s| Recorder::new(scene, s)).transpose()?;
@@ -544,10 +574,17 @@ fn run_observed(
         }
         None => None,
     };
+    let mut pacer = realtime.map(|factor| Pacer {
+        factor,
+        started: std::time::Instant::now(),
+    });
     let result = {
         let mut observers: Vec<&mut dyn Observer> = Vec::new();
         if !quiet {
             observers.push(&mut progress);
+        }
+        if let Some(p) = pacer.as_mut() {
+            observers.push(p);
         }
         if let Some(w) = writer.as_mut() {
             observers.push(w);

@@ -45,16 +45,18 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
 
     let reader = std::io::BufReader::new(std::fs::File::open(&rrd).expect("the recording exists"));
     let mut entities = BTreeSet::new();
+    let mut blueprint = String::new();
     let mut scalars: BTreeMap<String, Vec<(i64, f64)>> = BTreeMap::new();
     for msg in DecoderApp::decode_lazy(reader) {
         let msg = msg.expect("a valid message");
         let LogMsg::ArrowMsg(store, arrow) = msg else {
             continue;
         };
-        if store.kind() != rerun::StoreKind::Recording {
+        let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
+        if store.kind() == rerun::StoreKind::Blueprint {
+            blueprint.push_str(&format!("{chunk}"));
             continue;
         }
-        let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
         let path = chunk.entity_path().to_string();
         entities.insert(path.clone());
         if !path.starts_with("/plots/") {
@@ -91,6 +93,8 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
         "/plots/plan_time_us",
         "/plots/tracking_error",
         "/plots/min_radius",
+        "/plots/clearance/safety",
+        "/events/mode",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -108,6 +112,24 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
     expected.extend((1..=19).map(|i| format!("/plots/clearance/d{i}")));
     for e in &expected {
         assert!(entities.contains(e), "missing {e}; have {entities:?}");
+    }
+    // The blueprint's views: the world, Figure 9 and the other plots, the
+    // controller's mode as a state lane, the event log.
+    for view in [
+        "[3D]",
+        "[World]",
+        "[TimeSeries]",
+        "[Clearance per key node (Figure 9)]",
+        "[StateTimeline]",
+        "[Controller mode]",
+        "[TextLog]",
+        "[Events]",
+    ] {
+        assert!(
+            blueprint.contains(view),
+            "the blueprint has no `{view}`: {}",
+            blueprint.chars().take(4000).collect::<String>()
+        );
     }
 
     // One sim_time point per physics step for the per-step series.
@@ -134,6 +156,10 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
         let logged = series.iter().map(|(_, v)| *v).fold(f64::INFINITY, f64::min);
         assert_eq!(logged, node["value"].as_f64().expect("value"), "d{}", i + 1);
     }
+    // Figure 9's safety line: the scene's safety distance at every step.
+    let safety = &scalars["/plots/clearance/safety"];
+    assert_eq!(safety.len(), steps);
+    assert!(safety.iter().all(|(_, v)| *v == 15.0), "{:?}", &safety[..3]);
     assert_eq!(
         scalars["/plots/plan_time_us"].len(),
         s["replans"].as_u64().expect("replans") as usize
@@ -178,6 +204,26 @@ fn recording_does_not_change_the_run() {
         v
     };
     assert_eq!(read(&a), read(&b));
+
+    // The crossing's retreat is on the timeline: the mode lane and the event log.
+    let reader = std::io::BufReader::new(std::fs::File::open(&rrd).expect("the recording"));
+    let mut events = String::new();
+    for msg in DecoderApp::decode_lazy(reader) {
+        let Ok(LogMsg::ArrowMsg(store, arrow)) = msg else {
+            continue;
+        };
+        let Ok(chunk) = Chunk::from_arrow_msg(&arrow) else {
+            continue;
+        };
+        if store.kind() == rerun::StoreKind::Recording
+            && chunk.entity_path().to_string().starts_with("/events")
+        {
+            events.push_str(&format!("{chunk}"));
+        }
+    }
+    for expect in ["retreating", "deploying", "plan not adopted"] {
+        assert!(events.contains(expect), "no `{expect}` on the timeline");
+    }
 }
 
 #[test]

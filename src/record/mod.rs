@@ -16,9 +16,9 @@ use std::path::PathBuf;
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
 use crate::geometry::Vec2;
-use crate::planner::{ObstacleReport, Plan, PlanStatus, PlannerKind};
+use crate::planner::{ObstacleReport, Plan, PlanMethod, PlanStatus, PlannerKind};
 use crate::scene::Scene;
-use crate::sim::controller::ReplanReport;
+use crate::sim::controller::{Mode, ReplanReport};
 use crate::sim::run::{Observer, StepView};
 
 /// Where the recording goes.
@@ -88,9 +88,22 @@ pub struct Recorder {
     clearance_min: Columns,
     clearance_nodes: Vec<Columns>,
     tracking: Columns,
+    /// The safety distance (scene units), drawn as a line on Figure 9.
+    safety: f64,
+    safety_line: Columns,
     had_contacts: bool,
+    /// The controller's mode at the last step, and the unavoidable events logged so far.
+    mode: Option<Mode>,
+    unavoidable_logged: usize,
+    /// A viewer watches (spawned or connected): series go out in batches.
+    streaming: bool,
+    sent_until: f64,
     error: Option<RecordError>,
 }
+
+/// Simulated time between batches of the per-step series sent to a
+/// watching viewer (s): the plots grow while the run goes.
+const STREAM_BATCH: f64 = 0.5;
 
 impl Recorder {
     pub fn new(scene: &Scene, sink: &Sink) -> Result<Self, RecordError> {
@@ -119,7 +132,13 @@ impl Recorder {
             clearance_min: Columns::default(),
             clearance_nodes: Vec::new(),
             tracking: Columns::default(),
+            safety: scene.task.safety_distance * scene.units.from_si(),
+            safety_line: Columns::default(),
             had_contacts: false,
+            mode: None,
+            unavoidable_logged: 0,
+            streaming: !matches!(sink, Sink::Save(_)),
+            sent_until: 0.0,
             error: None,
         };
         r.log_static(scene)
@@ -130,10 +149,21 @@ impl Recorder {
     fn log_static(&mut self, scene: &Scene) -> rerun::RecordingStreamResult<()> {
         use rerun::blueprint::components::PlayState;
         use rerun::blueprint::{
-            Blueprint, Horizontal, Spatial3DView, TimePanel, TimeSeriesView, Vertical,
+            Blueprint, Horizontal, Spatial3DView, StateTimelineView, TextLogView, TimePanel,
+            TimeSeriesView, Vertical,
         };
         Blueprint::new(Horizontal::new([
-            Spatial3DView::new("World").with_origin("/world").into(),
+            Vertical::new([
+                Spatial3DView::new("World").with_origin("/world").into(),
+                StateTimelineView::new("Controller mode")
+                    .with_origin("/events/mode")
+                    .into(),
+                TextLogView::new("Events")
+                    .with_contents(["/events/**", "/planner/**"])
+                    .into(),
+            ])
+            .with_row_shares([6.0, 1.0, 2.0])
+            .into(),
             Vertical::new([
                 TimeSeriesView::new("Clearance per key node (Figure 9)")
                     .with_origin("/plots/clearance")
@@ -192,10 +222,19 @@ impl Recorder {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
-        let send = |rec: &RecordingStream,
-                    path: String,
-                    c: &Columns|
-         -> rerun::RecordingStreamResult<()> {
+        self.send_series()
+            .map_err(|e| err("cannot finish the recording", e))?;
+        self.rec
+            .flush_blocking()
+            .map_err(|e| err("cannot flush the recording", e))
+    }
+
+    /// The buffered per-step series as columns, and the buffers emptied:
+    /// once at the end for a file, every [`STREAM_BATCH`] of simulated time
+    /// when a viewer watches.
+    fn send_series(&mut self) -> rerun::RecordingStreamResult<()> {
+        let rec = &self.rec;
+        let send = |path: String, c: &mut Columns| -> rerun::RecordingStreamResult<()> {
             if c.values.is_empty() {
                 return Ok(());
             }
@@ -206,27 +245,28 @@ impl Recorder {
                     rerun::TimeColumn::new_sequence("step", c.steps.iter().copied()),
                 ],
                 rerun::Scalars::new(c.values.iter().copied()).columns_of_unit_batches()?,
-            )
+            )?;
+            *c = Columns::default();
+            Ok(())
         };
-        let result = (|| {
-            send(&self.rec, "plots/clearance/min".into(), &self.clearance_min)?;
-            for (i, c) in self.clearance_nodes.iter().enumerate() {
-                send(&self.rec, format!("plots/clearance/d{}", i + 1), c)?;
-            }
-            send(&self.rec, "plots/tracking_error".into(), &self.tracking)?;
-            Ok::<(), rerun::RecordingStreamError>(())
-        })();
-        result.map_err(|e| err("cannot finish the recording", e))?;
-        self.rec
-            .flush_blocking()
-            .map_err(|e| err("cannot flush the recording", e))
+        send("plots/clearance/min".into(), &mut self.clearance_min)?;
+        for (i, c) in self.clearance_nodes.iter_mut().enumerate() {
+            send(format!("plots/clearance/d{}", i + 1), c)?;
+        }
+        send("plots/tracking_error".into(), &mut self.tracking)?;
+        send("plots/clearance/safety".into(), &mut self.safety_line)
     }
 
     /// One step: the per-step series, contacts, and at replan ticks the
     /// plan's scalars and log, the obstacles, the path and the robot.
     fn step(&mut self, v: &StepView<'_>) -> rerun::RecordingStreamResult<()> {
         self.buffer_series(v);
+        if self.streaming && v.t >= self.sent_until + STREAM_BATCH {
+            self.send_series()?;
+            self.sent_until = v.t;
+        }
         self.log_contacts(v)?;
+        self.log_events(v)?;
         let Some(replan) = v.replan else {
             return Ok(());
         };
@@ -260,6 +300,72 @@ impl Recorder {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         self.tracking.push(t, step, tracking);
+        self.safety_line.push(t, step, self.safety);
+    }
+
+    /// The timeline's events: the controller's mode as a state lane, and a
+    /// log entry at each mode change, rejected plan (with why), contact and
+    /// moment without a safe command.
+    fn log_events(&mut self, v: &StepView<'_>) -> rerun::RecordingStreamResult<()> {
+        let mut entries: Vec<(&str, String)> = Vec::new();
+        let mode = v.controller.mode();
+        if self.mode != Some(mode) {
+            self.at(v);
+            self.rec
+                .log("events/mode", &rerun::StateChange::single(mode.name()))?;
+            if self.mode.is_some() {
+                entries.push((rerun::TextLogLevel::INFO, mode.name().to_string()));
+            }
+            self.mode = Some(mode);
+        }
+        if let Some(r) = v.replan
+            && let Some(why) = r.rejection
+            && r.plan.is_feasible()
+        {
+            entries.push((
+                rerun::TextLogLevel::DEBUG,
+                format!("plan not adopted: {}", why.describe()),
+            ));
+        }
+        let m = v.measurement;
+        if m.contacts > 0 && !self.had_contacts {
+            entries.push((
+                rerun::TextLogLevel::ERROR,
+                format!("contact: {} link/obstacle pairs", m.contacts),
+            ));
+        }
+        let unavoidable = v.controller.unavoidable();
+        for e in &unavoidable[self.unavoidable_logged.min(unavoidable.len())..] {
+            entries.push((
+                rerun::TextLogLevel::WARN,
+                format!(
+                    "no safe command: `{}` closes in at {:.0} mm/s ({})",
+                    e.obstacle,
+                    e.closing_speed * 1e3,
+                    if e.unavoidable {
+                        "unavoidable"
+                    } else {
+                        "avoidable"
+                    }
+                ),
+            ));
+        }
+        self.unavoidable_logged = unavoidable.len();
+        if !entries.is_empty() {
+            self.at(v);
+        }
+        for (level, text) in entries {
+            let text = format!("t = {:.2} s: {text}", v.t);
+            self.rec
+                .log("events", &rerun::TextLog::new(text).with_level(level))?;
+        }
+        Ok(())
+    }
+
+    /// Log what follows at this step's time.
+    fn at(&self, v: &StepView<'_>) {
+        self.rec.set_duration_secs("sim_time", v.t);
+        self.rec.set_time_sequence("step", v.step as i64);
     }
 
     /// Contact points and normals while there are contacts (and once more
@@ -303,11 +409,20 @@ impl Recorder {
                 &rerun::Scalars::new([plan.metrics.min_radius * self.per_metre]),
             )?;
         }
-        if plan.status != PlanStatus::Certified {
-            let text = match &plan.infeasible {
+        let searched = plan.method != PlanMethod::Gtvp || !plan.groups.is_empty();
+        if plan.status != PlanStatus::Certified || searched {
+            let mut text = match &plan.infeasible {
                 Some(why) => format!("t = {t:.2} s: infeasible: {}", why.reason),
-                None => format!("t = {t:.2} s: repaired: {:?}", plan.repairs),
+                None if plan.repairs.is_empty() => format!("t = {t:.2} s: {}", plan.method.name()),
+                None => format!(
+                    "t = {t:.2} s: {} repaired: {:?}",
+                    plan.method.name(),
+                    plan.repairs
+                ),
             };
+            if !plan.groups.is_empty() {
+                text.push_str(&format!("; passed as groups: {:?}", plan.groups));
+            }
             let level = if plan.infeasible.is_some() {
                 rerun::TextLogLevel::WARN
             } else {

@@ -63,6 +63,17 @@ pub enum Mode {
     Retreating,
 }
 
+impl Mode {
+    /// The name in summaries, traces and the recording.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Deploying => "deploying",
+            Mode::Holding => "holding",
+            Mode::Retreating => "retreating",
+        }
+    }
+}
+
 /// A hold or retreat, from `start` to `end` (s); `end` is `None` while it lasts.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Interval {
@@ -193,6 +204,8 @@ pub struct ReplanReport {
     pub body_clearance: f64,
     /// Margin added to the planner's own for this plan (m).
     pub extra_margin: f64,
+    /// Why the plan was not adopted (`None` when it was).
+    pub rejection: Option<Rejection>,
 }
 
 pub struct Controller {
@@ -238,6 +251,18 @@ struct Ahead {
     tip_at_most: f64,
     /// Retracting to `tip_at_most` takes about as long as is left: retreat now.
     urgent: bool,
+}
+
+impl Rejection {
+    /// Why, in words, for the recording's event log.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Rejection::Infeasible => "no certified path",
+            Rejection::TooClose => "the body on it would come too close to an obstacle",
+            Rejection::Jump => "the body would have to jump: the path switched sides through it",
+            Rejection::Foreseen => "deploying on it comes too close in the forecast",
+        }
+    }
 }
 
 /// Why a plan was not adopted.
@@ -430,6 +455,7 @@ impl Controller {
             jump,
             body_clearance: clear,
             extra_margin: self.extra_margin,
+            rejection: self.rejection,
         }
     }
 
