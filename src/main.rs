@@ -141,6 +141,9 @@ struct SceneArgs {
     /// person can watch it in a viewer; off by default.
     #[arg(long, num_args = 0..=1, default_missing_value = "1.0", value_name = "FACTOR")]
     realtime: Option<f64>,
+    /// Record only up to this time (s); the run goes on to its end (for a picture of a moment).
+    #[arg(long, value_name = "T")]
+    record_until: Option<f64>,
 }
 
 #[derive(Args)]
@@ -520,7 +523,7 @@ fn simulate(args: SceneArgs) -> Result<ExitCode> {
         &options,
         &sink,
         args.trace.as_deref(),
-        (args.quiet, args.realtime),
+        (args.quiet, args.realtime, args.record_until),
     )?;
     if let Some(p) = &args.summary {
         let json = gtvp::export::summary::summary_json(&s, &setup.scene);
@@ -553,10 +556,13 @@ fn run_observed(
     options: &RunOptions,
     sink: &Option<Sink>,
     trace: Option<&Path>,
-    (quiet, realtime): (bool, Option<f64>),
+    (quiet, realtime, record_until): (bool, Option<f64>, Option<f64>),
 ) -> Result<RunSummary> {
     let scene = &setup.scene;
-    let mut recorder = sink.as_ref().map(|s| Recorder::new(scene, s)).transpose()?;
+    let mut recorder = sink
+        .as_ref()
+        .map(|s| Recorder::new(scene, s).map(|r| r.until(record_until)))
+        .transpose()?;
     let total = (options.duration.unwrap_or(scene.duration) / options.dt.unwrap_or(scene.dt))
         .round() as u64;
     let mut progress = Progress {

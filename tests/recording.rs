@@ -116,8 +116,10 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
     // The blueprint's views: the world, Figure 9 and the other plots, the
     // controller's mode as a state lane, the event log.
     for view in [
+        "[2D]",
+        "[Top view]",
         "[3D]",
-        "[World]",
+        "[World (3-D)]",
         "[TimeSeries]",
         "[Clearance per key node (Figure 9)]",
         "[StateTimeline]",

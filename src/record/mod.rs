@@ -11,6 +11,8 @@
 //! Limitations: the URDF itself is not logged (the `sdk` feature of the rerun
 //! crate has no URDF loader); the links are logged as capsules.
 
+mod top;
+
 use std::path::PathBuf;
 
 use rerun::{RecordingStream, RecordingStreamBuilder};
@@ -83,6 +85,7 @@ impl Columns {
 
 pub struct Recorder {
     rec: RecordingStream,
+    top: top::TopView,
     per_metre: f64,
     heights: Vec<f64>,
     clearance_min: Columns,
@@ -98,6 +101,8 @@ pub struct Recorder {
     /// A viewer watches (spawned or connected): series go out in batches.
     streaming: bool,
     sent_until: f64,
+    /// Steps after this time (s) are not recorded; the run goes on.
+    until: Option<f64>,
     error: Option<RecordError>,
 }
 
@@ -127,6 +132,7 @@ impl Recorder {
         };
         let mut r = Self {
             rec,
+            top: top::TopView::new(scene),
             per_metre: scene.units.from_si(),
             heights: scene.obstacles.iter().map(|o| o.height).collect(),
             clearance_min: Columns::default(),
@@ -139,6 +145,7 @@ impl Recorder {
             unavoidable_logged: 0,
             streaming: !matches!(sink, Sink::Save(_)),
             sent_until: 0.0,
+            until: None,
             error: None,
         };
         r.log_static(scene)
@@ -147,46 +154,59 @@ impl Recorder {
     }
 
     fn log_static(&mut self, scene: &Scene) -> rerun::RecordingStreamResult<()> {
-        use rerun::blueprint::components::PlayState;
+        use rerun::blueprint::components::{PanelState, PlayState};
         use rerun::blueprint::{
-            Blueprint, Horizontal, Spatial3DView, StateTimelineView, TextLogView, TimePanel,
-            TimeSeriesView, Vertical,
+            Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView,
+            StateTimelineView, TextLogView, TimePanel, TimeSeriesView, Vertical,
         };
-        Blueprint::new(Horizontal::new([
-            Vertical::new([
-                Spatial3DView::new("World").with_origin("/world").into(),
-                StateTimelineView::new("Controller mode")
-                    .with_origin("/events/mode")
-                    .into(),
-                TextLogView::new("Events")
-                    .with_contents(["/events/**", "/planner/**"])
-                    .into(),
+        Blueprint::new(
+            Horizontal::new([
+                // The plane from above first and large, as the paper draws it.
+                Vertical::new([
+                    Spatial2DView::new("Top view").with_origin("/top").into(),
+                    StateTimelineView::new("Controller mode")
+                        .with_origin("/events/mode")
+                        .into(),
+                    TextLogView::new("Events")
+                        .with_contents(["+ /events", "+ /planner"])
+                        .into(),
+                ])
+                .with_row_shares([6.0, 1.0, 2.0])
+                .into(),
+                Vertical::new([
+                    Spatial3DView::new("World (3-D)")
+                        .with_origin("/world")
+                        .into(),
+                    TimeSeriesView::new("Clearance per key node (Figure 9)")
+                        .with_origin("/plots/clearance")
+                        .into(),
+                    TimeSeriesView::new("Plan time (us)")
+                        .with_origin("/plots/plan_time_us")
+                        .into(),
+                    TimeSeriesView::new("Tracking error (rad)")
+                        .with_origin("/plots/tracking_error")
+                        .into(),
+                    TimeSeriesView::new("Min radius of curvature")
+                        .with_origin("/plots/min_radius")
+                        .into(),
+                ])
+                .with_row_shares([3.0, 2.0, 1.0, 1.0, 1.0])
+                .into(),
             ])
-            .with_row_shares([6.0, 1.0, 2.0])
-            .into(),
-            Vertical::new([
-                TimeSeriesView::new("Clearance per key node (Figure 9)")
-                    .with_origin("/plots/clearance")
-                    .into(),
-                TimeSeriesView::new("Plan time (us)")
-                    .with_origin("/plots/plan_time_us")
-                    .into(),
-                TimeSeriesView::new("Tracking error (rad)")
-                    .with_origin("/plots/tracking_error")
-                    .into(),
-                TimeSeriesView::new("Min radius of curvature")
-                    .with_origin("/plots/min_radius")
-                    .into(),
-            ])
-            .into(),
-        ]))
-        // Open on the simulated-time timeline, at the latest data (a file opens at its end).
+            .with_column_shares([3.0, 2.0]),
+        )
+        // Open on the simulated-time timeline, at the latest data (a file
+        // opens at its end), with the side panels out of the way of the views.
         .with_time_panel(
             TimePanel::new()
                 .with_timeline("sim_time")
-                .with_play_state(PlayState::Following),
+                .with_play_state(PlayState::Following)
+                .with_state(PanelState::Collapsed),
         )
+        .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
         .send(&self.rec, rerun::blueprint::BlueprintActivation::default())?;
+        self.top.log_static(&self.rec, scene)?;
         // Each obstacle's trail: its reference point over the whole span, from its motion law.
         for (i, o) in scene.obstacles.iter().enumerate() {
             let n = 400;
@@ -215,6 +235,12 @@ impl Recorder {
                 .with_radii([0.012]),
         )?;
         Ok(())
+    }
+
+    /// Record only up to `t` seconds (a picture of a moment of a full run).
+    pub fn until(mut self, t: Option<f64>) -> Self {
+        self.until = t;
+        self
     }
 
     /// Send the buffered time series and flush; the first logging error met is returned.
@@ -275,7 +301,8 @@ impl Recorder {
         self.log_plan(v.t, replan)?;
         self.log_obstacles(v, &replan.plan)?;
         self.log_path(v, &replan.plan)?;
-        self.log_robot(v)
+        self.log_robot(v)?;
+        self.log_top(v, &replan.plan)
     }
 
     /// Clearance per key node and tracking error, sent as columns at the end.
@@ -360,6 +387,17 @@ impl Recorder {
                 .log("events", &rerun::TextLog::new(text).with_level(level))?;
         }
         Ok(())
+    }
+
+    /// The top view at a replan step: obstacles, the path, the links.
+    fn log_top(&mut self, v: &StepView<'_>, plan: &Plan) -> rerun::RecordingStreamResult<()> {
+        let obstacles = v.scene.obstacles_at(v.t);
+        self.top.log_obstacles(&self.rec, &obstacles, plan)?;
+        self.top
+            .log_path(&self.rec, plan, v.controller.pieces(), &obstacles)?;
+        let radius = v.world.links.first().map_or(0.0, |l| l.radius);
+        self.top
+            .log_robot(&self.rec, &v.measurement.link_axes, radius)
     }
 
     /// Log what follows at this step's time.
@@ -548,7 +586,7 @@ impl Recorder {
 
 impl Observer for Recorder {
     fn on_step(&mut self, v: &StepView<'_>) {
-        if self.error.is_some() {
+        if self.error.is_some() || self.until.is_some_and(|until| v.t > until) {
             return;
         }
         if let Err(e) = self.step(v) {

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Regenerates the README's pictures headless, from recordings of the runs:
+#   docs/five_obstacles.png  five_obstacles at t = 95 s (the path bends round the obstacles)
+#   docs/crossing.png        crossing at t = 42 s (the body retreats from the disc)
+#
+# It installs, where they are missing:
+#   - Debian's mesa-vulkan-drivers and libvulkan1 (lavapipe: a software Vulkan
+#     the Rerun viewer renders with when there is no GPU), with apt-get;
+#   - the Rerun viewer, rerun-sdk==0.36.3 from PyPI, with pip.
+# Each picture is a run recorded to target/screenshots/, opened by the viewer
+# in headless mode (no window, no notification), and saved by the viewer's
+# own screenshot call once the file has loaded.
+#
+# Usage: docs/screenshots.sh [OUT_DIR]   (default: docs)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out="${1:-docs}"
+mkdir -p "$out" target/screenshots
+
+if ! python3 -c "import rerun, sys; sys.exit(rerun.__version__ != '0.36.3')" 2>/dev/null; then
+    pip install --quiet rerun-sdk==0.36.3
+fi
+if ! ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1; then
+    apt-get install -y -q mesa-vulkan-drivers libvulkan1
+fi
+rerun analytics disable >/dev/null 2>&1 || true
+
+cargo build --quiet
+shoot() {  # NAME T: run NAME in full, recorded up to T s; the picture at T
+    local name="$1" at="$2"
+    local rrd="target/screenshots/$name.rrd"
+    ./target/debug/gtvp scene "$name" --record-until "$at" --quiet --save "$rrd"
+    python3 - "$rrd" "$out/$name.png" <<'PY'
+import os, subprocess, sys, time
+from rerun.experimental import ViewerClient
+
+rrd, png = sys.argv[1], os.path.abspath(sys.argv[2])
+port = "9878"
+env = dict(os.environ, WGPU_BACKEND="vulkan")
+viewer = subprocess.Popen(
+    ["rerun", "--headless", "--window-size", "1600x900", "--port", port, rrd],
+    env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+)
+try:
+    # The viewer plays a file in as it reads it; give it time to reach the end.
+    time.sleep(float(os.environ.get("LOAD_SECONDS", "25")))
+    client = ViewerClient.connect(f"rerun+http://127.0.0.1:{port}/proxy")
+    if os.path.exists(png):
+        os.remove(png)
+    client.save_screenshot(png)
+    for _ in range(100):
+        if os.path.exists(png) and os.path.getsize(png) > 0:
+            break
+        time.sleep(0.1)
+finally:
+    viewer.terminate()
+    viewer.wait()
+if not os.path.exists(png):
+    sys.exit(f"the viewer saved no screenshot to {png}")
+print(f"wrote {png}")
+PY
+}
+shoot five_obstacles 95
+shoot crossing 41.5

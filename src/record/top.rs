@@ -1,0 +1,314 @@
+//! The top view: the plane of motion from above, in the scene's units, as
+//! the paper draws it (Figures 7-13). 2-D entities under `top/`: obstacles
+//! filled in their colours with their margin outlines, the path coloured by
+//! its clearance and its control polygon, the snake's links as filled
+//! capsules, GTVP's points E_i, O0, C and K (labelled) for the obstacles
+//! that block, and x_start, x_end with their directions.
+//!
+//! Limitations: Rerun's 2-D views have no filled polygons; a polygon is
+//! filled with scan lines 1/100 of its height apart, a circle is one filled
+//! point. The margin outline is the obstacle's outline pushed out along
+//! its normals, exact for circles and convex corners, drawn for reading
+//! only (the planner's geometry is exact).
+
+use rerun::RecordingStream;
+
+use super::colour;
+use crate::geometry::{Vec2, WorldShape, point_shape_distance};
+use crate::planner::{Obstacle, Plan};
+use crate::scene::Scene;
+
+/// Samples per Bezier piece of the drawn path.
+const PATH_SAMPLES: usize = 8;
+
+/// The 2-D drawing of the plane, in scene units.
+pub(super) struct TopView {
+    per_metre: f64,
+}
+
+impl TopView {
+    pub fn new(scene: &Scene) -> Self {
+        Self {
+            per_metre: scene.units.from_si(),
+        }
+    }
+
+    fn p2(&self, p: Vec2) -> [f32; 2] {
+        [(p.x * self.per_metre) as f32, (p.y * self.per_metre) as f32]
+    }
+
+    /// The task's ends with their directions, and every obstacle's trail.
+    pub fn log_static(
+        &self,
+        rec: &RecordingStream,
+        scene: &Scene,
+    ) -> rerun::RecordingStreamResult<()> {
+        let task = &scene.task;
+        let arrow = 0.15 * (task.end - task.start).norm();
+        let along = |angle: f64| Vec2::new(angle.cos(), angle.sin()) * arrow;
+        rec.log_static(
+            "top/task",
+            &rerun::Arrows2D::from_vectors([
+                self.p2(along(task.start_direction)),
+                self.p2(along(task.end_direction)),
+            ])
+            .with_origins([
+                self.p2(task.start),
+                self.p2(task.end - along(task.end_direction)),
+            ])
+            .with_labels(["x_start, d_start", "x_end, d_end"])
+            .with_colors([rerun::Color::from_rgb(20, 20, 20)]),
+        )?;
+        for (i, o) in scene.obstacles.iter().enumerate() {
+            let n = 400;
+            let trail: Vec<[f32; 2]> = (0..=n)
+                .map(|k| {
+                    self.p2(scene
+                        .pose_at(o, scene.duration * k as f64 / n as f64)
+                        .translation)
+                })
+                .collect();
+            rec.log_static(
+                format!("top/obstacles/{}/trail", o.name),
+                &rerun::LineStrips2D::new([trail])
+                    .with_colors([colour(i)])
+                    .with_radii([rerun::Radius::new_ui_points(0.5)]),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The obstacles at their current poses, filled, with margin outlines and
+    /// GTVP's points for those that block.
+    pub fn log_obstacles(
+        &self,
+        rec: &RecordingStream,
+        obstacles: &[Obstacle],
+        plan: &Plan,
+    ) -> rerun::RecordingStreamResult<()> {
+        for (i, o) in obstacles.iter().enumerate() {
+            let path = format!("top/obstacles/{}", o.name);
+            let c = colour(i);
+            match &o.shape {
+                WorldShape::Circle { center, radius } => rec.log(
+                    format!("{path}/fill"),
+                    &rerun::Points2D::new([self.p2(*center)])
+                        .with_radii([(radius * self.per_metre) as f32])
+                        .with_colors([c]),
+                )?,
+                WorldShape::Polygon { .. } => rec.log(
+                    format!("{path}/fill"),
+                    &rerun::LineStrips2D::new(self.scan_lines(&o.shape))
+                        .with_colors([c])
+                        .with_radii([rerun::Radius::new_ui_points(1.5)]),
+                )?,
+            }
+            rec.log(
+                format!("{path}/margin"),
+                &rerun::LineStrips2D::new([self.margin_outline(&o.shape, plan.margin)])
+                    .with_colors([c])
+                    .with_radii([rerun::Radius::new_ui_points(0.75)]),
+            )?;
+            let report = plan
+                .obstacles
+                .iter()
+                .find(|r| r.name == o.name && r.blocking);
+            self.log_gtvp_points(rec, &path, c, report)?;
+        }
+        Ok(())
+    }
+
+    /// E_i, O0, C and K, labelled, while the obstacle blocks; cleared when it does not.
+    fn log_gtvp_points(
+        &self,
+        rec: &RecordingStream,
+        path: &str,
+        c: rerun::Color,
+        report: Option<&crate::planner::ObstacleReport>,
+    ) -> rerun::RecordingStreamResult<()> {
+        let Some(r) = report else {
+            return rec.log(format!("{path}/gtvp"), &rerun::Clear::recursive());
+        };
+        let groups = [
+            ("E", &r.feature_points[..], 3.0),
+            ("K", &r.amplified_points[..], 3.5),
+            ("C", std::slice::from_ref(&r.fuzzy_center), 4.5),
+            ("O0", r.center_point.as_slice(), 4.5),
+        ];
+        for (label, points, size) in groups {
+            let n = points.len();
+            let labels: Vec<String> = (1..=n)
+                .map(|k| {
+                    if n > 1 {
+                        format!("{label}{k}")
+                    } else {
+                        label.to_string()
+                    }
+                })
+                .collect();
+            rec.log(
+                format!("{path}/gtvp/{label}"),
+                &rerun::Points2D::new(points.iter().map(|p| self.p2(*p)))
+                    .with_labels(labels)
+                    .with_colors([c])
+                    .with_radii([rerun::Radius::new_ui_points(size)]),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The path in short strips coloured by their centre-line clearance
+    /// (red at the margin, green at twice it), and the control polygon thin.
+    pub fn log_path(
+        &self,
+        rec: &RecordingStream,
+        plan: &Plan,
+        pieces: &[crate::planner::Bezier],
+        obstacles: &[Obstacle],
+    ) -> rerun::RecordingStreamResult<()> {
+        let points: Vec<Vec2> = pieces
+            .iter()
+            .flat_map(|b| (0..PATH_SAMPLES).map(move |j| b.eval(j as f64 / PATH_SAMPLES as f64)))
+            .chain(pieces.last().map(|b| b.eval(1.0)))
+            .collect();
+        let strips: Vec<[[f32; 2]; 2]> = points
+            .windows(2)
+            .map(|w| [self.p2(w[0]), self.p2(w[1])])
+            .collect();
+        let colours: Vec<rerun::Color> = points
+            .windows(2)
+            .map(|w| clearance_colour((w[0] + w[1]) / 2.0, obstacles, plan.margin))
+            .collect();
+        rec.log(
+            "top/path",
+            &rerun::LineStrips2D::new(strips)
+                .with_colors(colours)
+                .with_radii([rerun::Radius::new_ui_points(2.0)]),
+        )?;
+        let polygon: Vec<[f32; 2]> = plan.control_polygon.iter().map(|p| self.p2(*p)).collect();
+        rec.log(
+            "top/path/control_polygon",
+            &rerun::LineStrips2D::new([polygon])
+                .with_colors([rerun::Color::from_rgb(120, 120, 120)])
+                .with_radii([rerun::Radius::new_ui_points(0.5)]),
+        )
+    }
+
+    /// The simulated links as filled capsules: strips as wide as the links.
+    pub fn log_robot(
+        &self,
+        rec: &RecordingStream,
+        axes: &[(Vec2, Vec2)],
+        radius: f64,
+    ) -> rerun::RecordingStreamResult<()> {
+        let strips: Vec<[[f32; 2]; 2]> = axes
+            .iter()
+            .map(|(a, b)| [self.p2(*a), self.p2(*b)])
+            .collect();
+        rec.log(
+            "top/robot",
+            &rerun::LineStrips2D::new(strips)
+                .with_colors([rerun::Color::from_rgb(70, 70, 90)])
+                .with_radii([(radius * self.per_metre) as f32]),
+        )
+    }
+
+    /// Horizontal scan lines across a polygon (its fill).
+    fn scan_lines(&self, shape: &WorldShape) -> Vec<Vec<[f32; 2]>> {
+        let ring = shape.outline(0);
+        let (lo, hi) = ring
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.y), b.max(p.y))
+            });
+        let lines = 100;
+        let mut out = Vec::with_capacity(lines);
+        for k in 0..=lines {
+            let y = lo + (hi - lo) * (k as f64 + 0.5) / (lines as f64 + 1.0);
+            // The ring is closed: its windows are its edges.
+            let mut xs: Vec<f64> = ring
+                .windows(2)
+                .filter_map(|e| {
+                    let (a, b) = (e[0], e[1]);
+                    ((a.y <= y) != (b.y <= y)).then(|| a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x))
+                })
+                .collect();
+            xs.sort_by(f64::total_cmp);
+            for pair in xs.chunks_exact(2) {
+                out.push(vec![
+                    self.p2(Vec2::new(pair[0], y)),
+                    self.p2(Vec2::new(pair[1], y)),
+                ]);
+            }
+        }
+        out
+    }
+
+    /// The outline pushed out by the margin along its vertex normals.
+    fn margin_outline(&self, shape: &WorldShape, margin: f64) -> Vec<[f32; 2]> {
+        match shape {
+            WorldShape::Circle { center, radius } => {
+                let grown = WorldShape::Circle {
+                    center: *center,
+                    radius: radius + margin,
+                };
+                grown.outline(64).iter().map(|p| self.p2(*p)).collect()
+            }
+            WorldShape::Polygon { vertices, .. } => {
+                let n = vertices.len();
+                let area = crate::geometry::shape::signed_area(vertices);
+                let outward = if area >= 0.0 { 1.0 } else { -1.0 };
+                let normal = |a: Vec2, b: Vec2| {
+                    let d = (b - a).normalize();
+                    Vec2::new(d.y, -d.x) * outward
+                };
+                let mut out: Vec<[f32; 2]> = (0..n)
+                    .flat_map(|i| {
+                        let (prev, p, next) = (
+                            vertices[(i + n - 1) % n],
+                            vertices[i],
+                            vertices[(i + 1) % n],
+                        );
+                        let (n0, n1) = (normal(prev, p), normal(p, next));
+                        // A round corner: the arc from one edge's normal to the next.
+                        let a0 = n0.y.atan2(n0.x);
+                        let mut turn = n1.y.atan2(n1.x) - a0;
+                        while turn > std::f64::consts::PI {
+                            turn -= 2.0 * std::f64::consts::PI;
+                        }
+                        while turn < -std::f64::consts::PI {
+                            turn += 2.0 * std::f64::consts::PI;
+                        }
+                        let steps = 6;
+                        (0..=steps)
+                            .map(move |k| {
+                                let a = a0 + turn * k as f64 / steps as f64;
+                                p + Vec2::new(a.cos(), a.sin()) * margin
+                            })
+                            .collect::<Vec<_>>()
+                    })
+                    .map(|p| self.p2(p))
+                    .collect();
+                if let Some(first) = out.first().copied() {
+                    out.push(first);
+                }
+                out
+            }
+        }
+    }
+}
+
+/// Red below the margin through yellow to green at twice the margin.
+fn clearance_colour(p: Vec2, obstacles: &[Obstacle], margin: f64) -> rerun::Color {
+    let d = obstacles
+        .iter()
+        .map(|o| point_shape_distance(p, &o.shape))
+        .fold(f64::INFINITY, f64::min);
+    let x = ((d - margin) / margin).clamp(0.0, 1.0);
+    let (r, g) = if x < 0.5 {
+        (230.0, 60.0 + 340.0 * x)
+    } else {
+        (230.0 - 400.0 * (x - 0.5), 230.0)
+    };
+    rerun::Color::from_rgb(r as u8, g as u8, 60)
+}
