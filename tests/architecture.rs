@@ -281,19 +281,7 @@ fn the_functions_architecture_md_names_exist() {
         for span in spans {
             for part in span.split("::") {
                 let part = part.trim_end_matches("()").trim_end_matches('!');
-                let looks_like_code = part.contains('_')
-                    || part.chars().next().is_some_and(char::is_uppercase)
-                        && part.chars().skip(1).any(char::is_lowercase)
-                        && part.chars().any(char::is_uppercase)
-                        && !part.contains(' ')
-                        && part.chars().all(|c| c.is_alphanumeric());
-                if looks_like_code
-                    && part.chars().all(|c| c.is_alphanumeric() || c == '_')
-                    && !part
-                        .chars()
-                        .all(|c| c.is_uppercase() || c == '_' || c.is_ascii_digit())
-                    && !defined(part)
-                {
+                if looks_like_code(part) && !defined(part) {
                     missing.insert(part.to_string());
                 }
             }
@@ -386,6 +374,20 @@ fn no_function_is_longer_than_two_screens_except_flat_tables() {
         "functions over {LONGEST_FUNCTION} lines:\n{}",
         long.join("\n")
     );
+}
+
+/// A word of ARCHITECTURE.md that names code: snake_case (with an
+/// underscore) or CamelCase, letters, digits and underscores only, and not
+/// a CONSTANT (constants are quoted with their module, and checked by use).
+fn looks_like_code(word: &str) -> bool {
+    let identifier = !word.is_empty() && word.chars().all(|c| c.is_alphanumeric() || c == '_');
+    let constant = word
+        .chars()
+        .all(|c| c.is_uppercase() || c == '_' || c.is_ascii_digit());
+    let snake = word.contains('_');
+    let camel = word.chars().next().is_some_and(char::is_uppercase)
+        && word.chars().skip(1).any(char::is_lowercase);
+    identifier && !constant && (snake || camel)
 }
 
 /// A line without its string and character literals (braces in them are not code).
