@@ -25,11 +25,18 @@ if ! ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1; then
 fi
 rerun analytics disable >/dev/null 2>&1 || true
 
-cargo build --quiet
+# The workbench: GTVP_BIN when given (the tests pass the binary they built;
+# a `cargo build` there would rebuild the dependencies for another feature
+# set), else the dev build.
+gtvp="${GTVP_BIN:-}"
+if [ -z "$gtvp" ]; then
+    cargo build --quiet
+    gtvp=./target/debug/gtvp
+fi
 shoot() {  # NAME T: run NAME in full, recorded up to T s; the picture at T
     local name="$1" at="$2"
     local rrd="target/screenshots/$name.rrd"
-    ./target/debug/gtvp scene "$name" --record-until "$at" --quiet --save "$rrd"
+    "$gtvp" scene "$name" --record-until "$at" --quiet --save "$rrd"
     python3 - "$rrd" "$out/$name.png" <<'PY'
 import os, subprocess, sys, time
 from rerun.experimental import ViewerClient

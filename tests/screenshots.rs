@@ -41,6 +41,7 @@ fn the_picture_script_makes_both_pictures_where_the_viewer_is_installed() {
     let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("screenshots");
     let status = Command::new(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/screenshots.sh"))
         .arg(&out)
+        .env("GTVP_BIN", env!("CARGO_BIN_EXE_gtvp"))
         .status()
         .expect("the script runs");
     assert!(status.success(), "docs/screenshots.sh failed");
