@@ -438,13 +438,14 @@ impl<'a> Run<'a> {
         clock.lap(&mut self.summary, Part::Physics);
         let m = measure(&self.world, &self.shapes);
         self.read_joints();
-        if self.diverged(&m) {
+        let excess = joint_limit_excess(&self.actual, self.robot);
+        if self.diverged(&m, excess) {
             self.summary.diverged_at(t);
             return Ok(Flow::Diverged);
         }
         clock.lap(&mut self.summary, Part::Measurement);
         self.summary
-            .step(t, &m, (&self.actual, &targets), &self.controller);
+            .step(t, &m, (&self.actual, &targets, excess), &self.controller);
         clock.lap(&mut self.summary, Part::Bookkeeping);
         let view = StepView {
             scene: self.scene,
@@ -493,18 +494,16 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// A link flung beyond reach or a joint far past its limit (a kinematic
-    /// obstacle crushed the body): the physics diverged.
-    fn diverged(&self, m: &Measurement) -> bool {
+    /// A link flung beyond reach or a joint far past its limit (`excess`,
+    /// rad; a kinematic obstacle crushed the body): the physics diverged.
+    fn diverged(&self, m: &Measurement, excess: f64) -> bool {
         let far = m
             .link_axes
             .iter()
             .flat_map(|(a, b)| [a, b])
             .map(|p| (p - self.scene.task.start).norm())
             .fold(0.0, f64::max);
-        far > self.reach
-            || !far.is_finite()
-            || joint_limit_excess(&self.actual, self.robot) > DIVERGED_JOINT_EXCESS
+        far > self.reach || !far.is_finite() || excess > DIVERGED_JOINT_EXCESS
     }
 
     fn finish(mut self, started: Instant) -> RunSummary {
@@ -639,11 +638,10 @@ impl<'a> SummaryBuilder<'a> {
         }
     }
 
-    /// `us` microseconds spent in `part`.
+    /// `us` microseconds spent in `part` (`Part::ALL` lists the parts in
+    /// declaration order, so a part's discriminant is its index).
     fn time(&mut self, part: Part, us: f64) {
-        if let Some(i) = Part::ALL.iter().position(|p| *p == part) {
-            self.times[i].push(us as f32);
-        }
+        self.times[part as usize].push(us as f32);
     }
 
     fn diverged_at(&mut self, t: f64) {
@@ -651,17 +649,18 @@ impl<'a> SummaryBuilder<'a> {
     }
 
     /// What one physics step adds: tracking (the joints' simulated
-    /// positions against their targets), the tip, clearances, contacts.
+    /// positions against their targets, and how far past their limits they
+    /// are), the tip, clearances, contacts.
     fn step(
         &mut self,
         t: f64,
         m: &Measurement,
-        (actual, q): (&[f64], &[f64]),
+        (actual, q, excess): (&[f64], &[f64], f64),
         controller: &Controller,
     ) {
         let (scene, robot) = (self.scene, self.robot);
         let s = &mut self.summary;
-        s.joint_limit_excess = s.joint_limit_excess.max(joint_limit_excess(actual, robot));
+        s.joint_limit_excess = s.joint_limit_excess.max(excess);
         for (a, target) in actual[1..].iter().zip(&q[1..]) {
             let e = (a - target).abs();
             s.joint_error_max = s.joint_error_max.max(e);
@@ -726,5 +725,18 @@ impl<'a> SummaryBuilder<'a> {
         s.wall_seconds = wall_seconds;
         s.sim_seconds_per_wall_second = s.duration / wall_seconds.max(1e-9);
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Part;
+
+    #[test]
+    fn every_part_is_listed_at_its_discriminant() {
+        // SummaryBuilder::time indexes its buffers by `part as usize`.
+        for (i, part) in Part::ALL.iter().enumerate() {
+            assert_eq!(*part as usize, i, "{}", part.name());
+        }
     }
 }
