@@ -18,7 +18,7 @@ use std::path::PathBuf;
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
 use crate::geometry::Vec2;
-use crate::planner::{ObstacleReport, Plan, PlanMethod, PlanStatus, PlannerKind};
+use crate::planner::{Obstacle, ObstacleReport, Plan, PlanMethod, PlanStatus, PlannerKind};
 use crate::scene::Scene;
 use crate::sim::controller::{Mode, ReplanReport};
 use crate::sim::run::{Observer, StepView};
@@ -62,6 +62,25 @@ fn colour(i: usize) -> rerun::Color {
     ];
     let [r, g, b] = PALETTE[i % PALETTE.len()];
     rerun::Color::from_rgb(r, g, b)
+}
+
+/// Each obstacle's trail: its reference point over the whole span, from its
+/// motion law (drawn in the 3-D and the top view).
+fn trails(scene: &Scene) -> Vec<Vec<Vec2>> {
+    let n = 400;
+    scene
+        .obstacles
+        .iter()
+        .map(|o| {
+            (0..=n)
+                .map(|k| {
+                    scene
+                        .pose_at(o, scene.duration * k as f64 / n as f64)
+                        .translation
+                })
+                .collect()
+        })
+        .collect()
 }
 
 fn p3(p: Vec2, z: f64) -> [f32; 3] {
@@ -206,20 +225,10 @@ impl Recorder {
         .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
         .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
         .send(&self.rec, rerun::blueprint::BlueprintActivation::default())?;
-        self.top.log_static(&self.rec, scene)?;
-        // Each obstacle's trail: its reference point over the whole span, from its motion law.
-        for (i, o) in scene.obstacles.iter().enumerate() {
-            let n = 400;
-            let trail: Vec<[f32; 3]> = (0..=n)
-                .map(|k| {
-                    p3(
-                        scene
-                            .pose_at(o, scene.duration * k as f64 / n as f64)
-                            .translation,
-                        0.0,
-                    )
-                })
-                .collect();
+        let trails = trails(scene);
+        self.top.log_static(&self.rec, scene, &trails)?;
+        for (i, (o, trail)) in scene.obstacles.iter().zip(&trails).enumerate() {
+            let trail: Vec<[f32; 3]> = trail.iter().map(|p| p3(*p, 0.0)).collect();
             self.rec.log_static(
                 format!("world/obstacles/{}/trail", o.name),
                 &rerun::LineStrips3D::new([trail])
@@ -296,13 +305,13 @@ impl Recorder {
         let Some(replan) = v.replan else {
             return Ok(());
         };
-        self.rec.set_duration_secs("sim_time", v.t);
-        self.rec.set_time_sequence("step", v.step as i64);
+        self.at(v);
+        let obstacles = v.scene.obstacles_at(v.t);
         self.log_plan(v.t, replan)?;
-        self.log_obstacles(v, &replan.plan)?;
+        self.log_obstacles(&obstacles, &replan.plan)?;
         self.log_path(v, &replan.plan)?;
         self.log_robot(v)?;
-        self.log_top(v, &replan.plan)
+        self.log_top(v, &obstacles, &replan.plan)
     }
 
     /// Clearance per key node and tracking error, sent as columns at the end.
@@ -390,11 +399,15 @@ impl Recorder {
     }
 
     /// The top view at a replan step: obstacles, the path, the links.
-    fn log_top(&mut self, v: &StepView<'_>, plan: &Plan) -> rerun::RecordingStreamResult<()> {
-        let obstacles = v.scene.obstacles_at(v.t);
-        self.top.log_obstacles(&self.rec, &obstacles, plan)?;
+    fn log_top(
+        &mut self,
+        v: &StepView<'_>,
+        obstacles: &[Obstacle],
+        plan: &Plan,
+    ) -> rerun::RecordingStreamResult<()> {
+        self.top.log_obstacles(&self.rec, obstacles, plan)?;
         self.top
-            .log_path(&self.rec, plan, v.controller.pieces(), &obstacles)?;
+            .log_path(&self.rec, plan, v.controller.pieces(), obstacles)?;
         let radius = v.world.links.first().map_or(0.0, |l| l.radius);
         self.top
             .log_robot(&self.rec, &v.measurement.link_axes, radius)
@@ -412,8 +425,7 @@ impl Recorder {
         let m = v.measurement;
         let contacts = !m.contact_points.is_empty();
         if contacts || self.had_contacts {
-            self.rec.set_duration_secs("sim_time", v.t);
-            self.rec.set_time_sequence("step", v.step as i64);
+            self.at(v);
             let points: Vec<[f32; 3]> = m.contact_points.iter().map(|(p, _)| p3(*p, 0.0)).collect();
             let normals: Vec<[f32; 3]> = m
                 .contact_points
@@ -474,8 +486,12 @@ impl Recorder {
 
     /// Obstacles as wireframe prisms at their current poses, with the GTVP
     /// points when the plan has them (a sampling planner's plan does not).
-    fn log_obstacles(&mut self, v: &StepView<'_>, plan: &Plan) -> rerun::RecordingStreamResult<()> {
-        for (i, o) in v.scene.obstacles_at(v.t).iter().enumerate() {
+    fn log_obstacles(
+        &mut self,
+        obstacles: &[Obstacle],
+        plan: &Plan,
+    ) -> rerun::RecordingStreamResult<()> {
+        for (i, o) in obstacles.iter().enumerate() {
             let h = self.heights.get(i).copied().unwrap_or(0.1) / 2.0;
             let ring = o.shape.outline(48);
             let bottom: Vec<[f32; 3]> = ring.iter().map(|p| p3(*p, -h)).collect();

@@ -37,11 +37,13 @@ impl TopView {
         [(p.x * self.per_metre) as f32, (p.y * self.per_metre) as f32]
     }
 
-    /// The task's ends with their directions, and every obstacle's trail.
+    /// The task's ends with their directions, and every obstacle's trail
+    /// (`trails`, in metres, one per obstacle).
     pub fn log_static(
         &self,
         rec: &RecordingStream,
         scene: &Scene,
+        trails: &[Vec<Vec2>],
     ) -> rerun::RecordingStreamResult<()> {
         let task = &scene.task;
         let arrow = 0.15 * (task.end - task.start).norm();
@@ -59,15 +61,8 @@ impl TopView {
             .with_labels(["x_start, d_start", "x_end, d_end"])
             .with_colors([rerun::Color::from_rgb(20, 20, 20)]),
         )?;
-        for (i, o) in scene.obstacles.iter().enumerate() {
-            let n = 400;
-            let trail: Vec<[f32; 2]> = (0..=n)
-                .map(|k| {
-                    self.p2(scene
-                        .pose_at(o, scene.duration * k as f64 / n as f64)
-                        .translation)
-                })
-                .collect();
+        for (i, (o, trail)) in scene.obstacles.iter().zip(trails).enumerate() {
+            let trail: Vec<[f32; 2]> = trail.iter().map(|p| self.p2(*p)).collect();
             rec.log_static(
                 format!("top/obstacles/{}/trail", o.name),
                 &rerun::LineStrips2D::new([trail])
