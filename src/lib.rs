@@ -30,3 +30,4 @@ pub mod scene;
 pub mod sim;
 pub mod stats;
 pub mod stress;
+pub mod sweep;

@@ -43,6 +43,9 @@ enum Command {
     /// Random scene families: plan each at random instants (against RRT*) and
     /// run it headless, in parallel; failing scenes are written to OUT.
     Stress(StressArgs),
+    /// Parameter sweep from a spec (TOML): every trial of the product run
+    /// headless, in parallel; a Parquet table, a CSV beside it and heat maps.
+    Sweep(SweepArgs),
     /// List the scenes.
     Scenes,
 }
@@ -199,6 +202,22 @@ struct StressArgs {
     quiet: bool,
 }
 
+#[derive(Args)]
+struct SweepArgs {
+    /// The sweep spec (see sweeps/paper_k_n.toml and the README).
+    spec: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long, default_value_t = 0)]
+    jobs: usize,
+    /// The Parquet table; the CSV and the heat maps go beside it
+    /// (default: sweeps/results/SPEC_NAME.parquet).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -218,6 +237,7 @@ fn main() -> ExitCode {
         Command::Scene(args) => simulate(args),
         Command::Compare(args) => compare(args),
         Command::Stress(args) => stress(args),
+        Command::Sweep(args) => sweep(args),
         Command::Scenes => list_scenes(),
     };
     match result {
@@ -378,23 +398,10 @@ fn stress(args: StressArgs) -> Result<ExitCode> {
     if options.count == 0 || options.instants == 0 {
         bail!("--count and --instants must be at least 1");
     }
-    let bar = progress_bar(
-        options.count as u64,
-        "{bar:40} {pos}/{len} scenes  {msg}  eta {eta}",
-    );
-    if args.quiet {
-        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
-    let failed = std::sync::atomic::AtomicUsize::new(0);
+    let bar = FailureBar::new(options.count, "scenes", args.quiet);
     let started = std::time::Instant::now();
-    let outcomes = gtvp::stress::stress(&options, &|o| {
-        if o.failed() {
-            let n = failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            bar.set_message(format!("{n} failed"));
-        }
-        bar.inc(1);
-    })?;
-    bar.finish_and_clear();
+    let outcomes = gtvp::stress::stress(&options, &|o| bar.done(o.failed()))?;
+    bar.finish();
     let wall = started.elapsed().as_secs_f64();
     let results = write_stress_results(&options, &outcomes, wall)?;
     print(&gtvp::stress::table(&outcomes))?;
@@ -417,6 +424,43 @@ fn stress(args: StressArgs) -> Result<ExitCode> {
     } else {
         ExitCode::from(EXIT_CHECK_FAILED)
     })
+}
+
+fn sweep(args: SweepArgs) -> Result<ExitCode> {
+    let spec = gtvp::sweep::SweepSpec::load(&args.spec)?;
+    let out = args.out.unwrap_or_else(|| {
+        let stem = args.spec.file_stem().unwrap_or_default();
+        PathBuf::from("sweeps/results")
+            .join(stem)
+            .with_extension("parquet")
+    });
+    let bar = FailureBar::new(spec.trial_count(), "trials", args.quiet);
+    let started = std::time::Instant::now();
+    let results = gtvp::sweep::sweep(&spec, args.jobs, &|r| bar.done(r.failed()))?;
+    let failed = bar.finish();
+    let wall = started.elapsed().as_secs_f64();
+    let table = gtvp::sweep::table::results_table(&results, spec.units);
+    let written = gtvp::sweep::write_results(&table, &spec, &out)?;
+    print(&gtvp::sweep::summary_table(&table, spec.units))?;
+    print(&format!(
+        "{} trials ({} failed) in {wall:.1} s on {} threads; {} and {}, {} heat maps",
+        results.len(),
+        failed,
+        if args.jobs == 0 {
+            rayon::current_num_threads()
+        } else {
+            args.jobs
+        },
+        written.parquet.display(),
+        written.csv.display(),
+        written.heat_maps.len()
+    ))?;
+    for r in results.iter().filter(|r| r.summary.is_err()) {
+        if let Err(e) = &r.summary {
+            eprintln!("trial {} ({}): {e}", r.trial.index, r.trial.scene_name());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// `results.json` of a stress run: the options, the totals and every scene.
@@ -449,6 +493,45 @@ fn progress_bar(len: u64, template: &str) -> indicatif::ProgressBar {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar
+}
+
+/// A bar over scenes or trials finishing in any order, counting the failures.
+struct FailureBar {
+    bar: indicatif::ProgressBar,
+    failed: std::sync::atomic::AtomicUsize,
+}
+
+impl FailureBar {
+    fn new(len: usize, what: &str, quiet: bool) -> Self {
+        let bar = progress_bar(
+            len as u64,
+            &format!("{{bar:40}} {{pos}}/{{len}} {what}  {{msg}}  eta {{eta}}"),
+        );
+        if quiet {
+            bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+        }
+        Self {
+            bar,
+            failed: std::sync::atomic::AtomicUsize::new(0),
+        }
+    }
+
+    fn done(&self, failed: bool) {
+        if failed {
+            let n = self
+                .failed
+                .fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+                + 1;
+            self.bar.set_message(format!("{n} failed"));
+        }
+        self.bar.inc(1);
+    }
+
+    /// Clear the bar; how many failed.
+    fn finish(self) -> usize {
+        self.bar.finish_and_clear();
+        self.failed.into_inner()
+    }
 }
 
 /// A progress bar over simulated time, for runs longer than a second of wall time.

@@ -13,9 +13,18 @@ fn minimum(m: &Minimum, per_metre: f64) -> Value {
     }
 }
 
+/// How the run kept the distance and did the task (added after the main
+/// object, whose `json!` is at the macro's recursion limit).
+fn task_json(summary: &RunSummary) -> Value {
+    json!({
+        "below_safety_steps": summary.below_safety_steps,
+        "tip_at_end_fraction": summary.tip_at_end_fraction,
+    })
+}
+
 pub fn summary_json(summary: &RunSummary, scene: &Scene) -> Value {
     let per_metre = scene.units.from_si();
-    json!({
+    let mut value = json!({
         "scene": summary.scene,
         "robot": summary.robot,
         "planner": summary.planner,
@@ -76,7 +85,9 @@ pub fn summary_json(summary: &RunSummary, scene: &Scene) -> Value {
         "wall_seconds": summary.wall_seconds,
         "sim_seconds_per_wall_second": summary.sim_seconds_per_wall_second,
         "check_failures": summary.check_failures(),
-    })
+    });
+    value["task"] = task_json(summary);
+    value
 }
 
 /// The human-readable table printed at the end of a run.
@@ -123,6 +134,19 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
     for chunk in nodes.chunks(6) {
         line("key nodes (min, at s)", chunk.join("  "));
     }
+    line(
+        "below safety / tip at x_end",
+        format!(
+            "{} steps / {}",
+            summary.below_safety_steps,
+            summary
+                .tip_at_end_fraction
+                .map_or("never reached".to_string(), |f| format!(
+                    "{:.1} % of the feasible time after it first got there",
+                    f * 100.0
+                ))
+        ),
+    );
     line(
         "contacts",
         format!(

@@ -109,6 +109,19 @@ impl Shape {
         }
     }
 
+    /// The shape scaled by `factor` about its own origin (its reference point).
+    pub fn scaled(&self, factor: f64) -> Shape {
+        match self {
+            Shape::Circle { radius } => Shape::Circle {
+                radius: radius * factor,
+            },
+            Shape::Polygon { vertices, class } => Shape::Polygon {
+                vertices: vertices.iter().map(|v| v * factor).collect(),
+                class: *class,
+            },
+        }
+    }
+
     /// Radius of the smallest origin-centred disc containing the shape.
     pub fn bounding_radius(&self) -> f64 {
         match self {

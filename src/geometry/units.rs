@@ -27,6 +27,13 @@ impl Units {
         1.0 / self.to_si()
     }
 
+    /// The units of a symbol ("mm" or "m").
+    pub fn parse(symbol: &str) -> Option<Units> {
+        [Units::Millimetres, Units::Metres]
+            .into_iter()
+            .find(|u| u.symbol() == symbol)
+    }
+
     pub fn symbol(self) -> &'static str {
         match self {
             Units::Millimetres => "mm",
@@ -34,13 +41,23 @@ impl Units {
         }
     }
 
+    /// Decimals that print a length in these units to a tenth of a millimetre.
+    pub fn decimals(self) -> usize {
+        match self {
+            Units::Millimetres => 1,
+            Units::Metres => 4,
+        }
+    }
+
     /// A length (m) in these units with its symbol, to a tenth of a
     /// millimetre: "12.3 mm", "0.0123 m".
     pub fn length(self, metres: f64) -> String {
-        match self {
-            Units::Millimetres => format!("{:.1} mm", metres * 1e3),
-            Units::Metres => format!("{metres:.4} m"),
-        }
+        format!(
+            "{:.*} {}",
+            self.decimals(),
+            metres * self.from_si(),
+            self.symbol()
+        )
     }
 
     /// A speed (m/s) in these units per second: "40 mm/s", "0.040 m/s".

@@ -89,5 +89,5 @@ pub use kind::PlannerKind;
 pub use outcome::{
     Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanMethod, PlanStatus, Repair,
 };
-pub use params::{MidMethod, ParamError, PlannerParams, Range, SidePolicy};
+pub use params::{MidMethod, ParamError, PlannerParams, Range, SidePolicy, Tunable};
 pub use problem::{Bounds, Obstacle, PlanningProblem, Side, shapes};

@@ -116,6 +116,42 @@ impl Range {
     }
 }
 
+/// A parameter that can be set by name ([`PlannerParams::set`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tunable {
+    pub range: Range,
+    /// A length in metres (a sweep writes it in its own units).
+    pub length: bool,
+    /// A whole number.
+    pub count: bool,
+}
+
+impl Tunable {
+    const fn number(range: Range) -> Self {
+        Self {
+            range,
+            length: false,
+            count: false,
+        }
+    }
+
+    const fn length(range: Range) -> Self {
+        Self {
+            range,
+            length: true,
+            count: false,
+        }
+    }
+
+    const fn count(range: Range) -> Self {
+        Self {
+            range,
+            length: false,
+            count: true,
+        }
+    }
+}
+
 /// How Judge_Side (Algorithm 3, line 4) picks a side.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case", tag = "kind")]
@@ -204,6 +240,81 @@ impl PlannerParams {
     /// Judge_Side's hysteresis band around the line.
     pub const SIDE_HYSTERESIS: Range = Range::at_least("side_hysteresis", 0.0);
 
+    /// The parameters a sweep may set by name, in the order trials list
+    /// them: each with its range, and whether it is a length (written in
+    /// the sweep's units) or a count.
+    pub const TUNABLE: [Tunable; 10] = [
+        Tunable::number(Self::SCALE),
+        Tunable::count(Self::ORDER),
+        Tunable::length(Self::MARGIN),
+        Tunable::count(Self::CIRCLE_RAYS),
+        Tunable::length(Self::LEG),
+        Tunable::count(Self::MAX_REPAIRS),
+        Tunable::number(Self::MAX_SCALE),
+        Tunable::number(Self::SCALE_STEP),
+        Tunable::length(Self::TOLERANCE),
+        Tunable::length(Self::SIDE_HYSTERESIS),
+    ];
+
+    /// Set the tunable parameter `field` to `value` (SI), checked against its
+    /// range (a count must be a whole number). `side_hysteresis` makes
+    /// Judge_Side the paper's rule with that band.
+    pub fn set(&mut self, field: &str, value: f64) -> Result<(), ParamError> {
+        let tunable = Self::TUNABLE
+            .iter()
+            .find(|t| t.range.field == field)
+            .ok_or_else(|| ParamError {
+                field: "parameter",
+                requirement: format!(
+                    "`{field}` is not a tunable parameter: use one of {}",
+                    Self::TUNABLE.map(|t| t.range.field).join(", ")
+                ),
+            })?;
+        tunable.range.check(value)?;
+        if tunable.count && value.fract() != 0.0 {
+            return Err(ParamError {
+                field: tunable.range.field,
+                requirement: "must be a whole number".into(),
+            });
+        }
+        match field {
+            "scale" => self.scale = value,
+            "order" => self.order = value as usize,
+            "margin" => self.margin = value,
+            "circle_rays" => self.circle_rays = value as usize,
+            "leg" => self.leg = value,
+            "max_repairs" => self.max_repairs = value as usize,
+            "max_scale" => self.max_scale = value,
+            "scale_step" => self.scale_step = value,
+            "tolerance" => self.tolerance = value,
+            _ => {
+                self.side_policy = SidePolicy::OppositeFuzzyCenter { hysteresis: value };
+            }
+        }
+        Ok(())
+    }
+
+    /// The tunable parameter `field`'s value (SI); `None` for another name,
+    /// or `side_hysteresis` under a fixed side.
+    pub fn get(&self, field: &str) -> Option<f64> {
+        Some(match field {
+            "scale" => self.scale,
+            "order" => self.order as f64,
+            "margin" => self.margin,
+            "circle_rays" => self.circle_rays as f64,
+            "leg" => self.leg,
+            "max_repairs" => self.max_repairs as f64,
+            "max_scale" => self.max_scale,
+            "scale_step" => self.scale_step,
+            "tolerance" => self.tolerance,
+            "side_hysteresis" => match self.side_policy {
+                SidePolicy::OppositeFuzzyCenter { hysteresis } => hysteresis,
+                SidePolicy::Fixed { .. } => return None,
+            },
+            _ => return None,
+        })
+    }
+
     /// Check every field against its range.
     pub fn validate(&self) -> Result<(), ParamError> {
         let fields = [
@@ -252,6 +363,43 @@ mod tests {
         let bias = crate::planner::BaselineParams::GOAL_BIAS;
         assert!(bias.contains(0.0) && !bias.contains(1.0));
         assert_eq!(bias.requirement(), "must be in [0, 1)");
+    }
+
+    #[test]
+    fn every_tunable_parameter_is_set_by_its_name_and_checked() {
+        for t in PlannerParams::TUNABLE {
+            let mut p = PlannerParams::default();
+            let value = if t.range.min_excluded {
+                t.range.min + 1.0
+            } else {
+                t.range.min.max(1.0)
+            };
+            p.set(t.range.field, value).expect(t.range.field);
+            assert_eq!(
+                p.get(t.range.field),
+                Some(value),
+                "{} reads back",
+                t.range.field
+            );
+            assert_ne!(
+                p,
+                PlannerParams::default(),
+                "{} changed nothing",
+                t.range.field
+            );
+            let below = t.range.min - 1.0;
+            assert_eq!(
+                p.set(t.range.field, below).map_err(|e| e.field),
+                Err(t.range.field)
+            );
+        }
+        let mut p = PlannerParams::default();
+        assert_eq!(p.set("order", 4.5).map_err(|e| e.field), Err("order"));
+        let e = p.set("k", 2.0).expect_err("unknown");
+        assert!(
+            e.requirement.contains("use one of scale, order, margin"),
+            "{e}"
+        );
     }
 
     #[test]

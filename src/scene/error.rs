@@ -35,6 +35,21 @@ impl SceneError {
         self
     }
 
+    /// A TOML parse or layout error of `text` (read from `path`), placed at
+    /// its line and column with the item and field that contain it.
+    pub fn from_toml(e: &toml::de::Error, text: &str, path: &Path) -> Self {
+        let offset = e.span().map(|s| s.start);
+        let mut err = SceneError::new(path, e.message().trim_end().to_string()).at(text, offset);
+        if let Some(offset) = offset {
+            (err.item, err.field) = locate(text, offset);
+        }
+        // serde names a missing field only in its message.
+        if let Some(rest) = e.message().strip_prefix("missing field `") {
+            err.field = rest.split('`').next().map(str::to_string);
+        }
+        err
+    }
+
     pub fn item(mut self, item: impl Into<String>) -> Self {
         self.item = Some(item.into());
         self

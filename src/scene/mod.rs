@@ -7,6 +7,7 @@
 //! resolves to `scenes/NAME.toml`; a path works too.
 
 pub mod error;
+pub mod family;
 pub mod file;
 pub mod motion;
 pub mod setup;
@@ -79,6 +80,9 @@ pub struct Scene {
     /// A margin the scene fixes, instead of the one derived from the robot.
     pub margin: Option<f64>,
     pub obstacles: Vec<SceneObstacle>,
+    /// Factor on the pace of every motion law: obstacles are where their
+    /// laws put them at `speed_scale * t` (1 as written; a sweep's variant).
+    pub speed_scale: f64,
 }
 
 /// Where scene names are looked up: `./scenes`, then the project's own.
@@ -149,19 +153,8 @@ impl Scene {
 
     /// Parse scene text; `path` names the file in errors and anchors relative paths.
     pub fn from_str(text: &str, path: &Path) -> Result<Scene, SceneError> {
-        let raw: SceneFile = toml::from_str(text).map_err(|e| {
-            let offset = e.span().map(|s| s.start);
-            let mut err =
-                SceneError::new(path, e.message().trim_end().to_string()).at(text, offset);
-            if let Some(offset) = offset {
-                (err.item, err.field) = error::locate(text, offset);
-            }
-            // serde names a missing field only in its message.
-            if let Some(rest) = e.message().strip_prefix("missing field `") {
-                err.field = rest.split('`').next().map(str::to_string);
-            }
-            err
-        })?;
+        let raw: SceneFile =
+            toml::from_str(text).map_err(|e| SceneError::from_toml(&e, text, path))?;
         Loader { text, path }.convert(raw)
     }
 
@@ -188,7 +181,7 @@ impl Scene {
             ];
             fields.into_iter().find_map(|(field, e)| {
                 let e = e?;
-                let v = e.eval(t);
+                let v = e.eval(self.speed_scale * t);
                 (!v.is_finite()).then(|| {
                     format!(
                         "{}: obstacle `{}`: {field}: `{}` is {v} at t = {t} s, not a finite number",
@@ -203,9 +196,25 @@ impl Scene {
 
     /// The pose of one obstacle at `t` (SI).
     pub fn pose_at(&self, o: &SceneObstacle, t: f64) -> Pose2 {
-        let (x, y, theta) = o.motion.eval(t);
+        let (x, y, theta) = o.motion.eval(self.speed_scale * t);
         let to_si = self.units.to_si();
         Pose2::new(Vec2::new(x * to_si, y * to_si), theta)
+    }
+
+    /// A variant of the scene: every obstacle's cross-section scaled by
+    /// `size` about its reference point (the prism heights stay) and every
+    /// motion law run `speed` times as fast (same paths, same poses at
+    /// t = 0). The name says the variant unless both are 1.
+    pub fn varied(&self, size: f64, speed: f64) -> Scene {
+        let mut scene = self.clone();
+        for o in &mut scene.obstacles {
+            o.shape = o.shape.scaled(size);
+        }
+        scene.speed_scale *= speed;
+        if size != 1.0 || speed != 1.0 {
+            scene.name = format!("{}@size{size}_speed{speed}", self.name);
+        }
+        scene
     }
 
     /// The planning problem at time `t`.
@@ -313,10 +322,10 @@ impl Loader<'_> {
     /// The file's tables in SI, each checked: units and timing, the task,
     /// the robot's URDF, the planner settings, the obstacles.
     fn convert(&self, raw: SceneFile) -> Result<Scene, SceneError> {
-        let units = match raw.units.get_ref().as_str() {
-            "mm" => Units::Millimetres,
-            "m" => Units::Metres,
-            other => {
+        let units = match Units::parse(raw.units.get_ref()) {
+            Some(units) => units,
+            None => {
+                let other = raw.units.get_ref();
                 return Err(self
                     .err(
                         raw.units.span(),
@@ -356,6 +365,7 @@ impl Loader<'_> {
             planner,
             margin,
             obstacles,
+            speed_scale: 1.0,
         })
     }
 

@@ -63,6 +63,9 @@ pub enum RunError {
     Motion(String),
 }
 
+/// The tip is "at x_end" within this (m).
+pub const AT_END: f64 = 0.005;
+
 /// The parts of a physics step the time budget splits it into, in order.
 /// `planning`, `placing` and `look_ahead` happen on replan steps only.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -224,6 +227,12 @@ pub struct RunSummary {
     /// Time the tip first rested at x_end, and the farthest it strayed from x_end after (m).
     pub deployed_at: Option<f64>,
     pub tip_to_end_max: Option<f64>,
+    /// Steps whose measured clearance was below the safety distance.
+    pub below_safety_steps: usize,
+    /// The task's share: of the steps with a feasible plan after the tip
+    /// first reached x_end with one, the fraction with the tip within
+    /// [`AT_END`] of x_end (none until it got there).
+    pub tip_at_end_fraction: Option<f64>,
     /// Largest joint deflection the paths asked for (rad), and steps with clamped targets.
     pub largest_deflection: f64,
     pub clamped_steps: usize,
@@ -444,8 +453,12 @@ impl<'a> Run<'a> {
             return Ok(Flow::Diverged);
         }
         clock.lap(&mut self.summary, Part::Measurement);
-        self.summary
-            .step(t, &m, (&self.actual, &targets, excess), &self.controller);
+        self.summary.step(
+            t,
+            &m,
+            (&self.actual, &targets, excess),
+            (&self.controller, self.status),
+        );
         clock.lap(&mut self.summary, Part::Bookkeeping);
         let view = StepView {
             scene: self.scene,
@@ -555,6 +568,9 @@ struct SummaryBuilder<'a> {
     times: Vec<Vec<f32>>,
     error_sq: f64,
     error_n: usize,
+    /// Steps with a feasible plan since the tip first reached x_end with
+    /// one, and of those, the steps with the tip at x_end.
+    task_steps: Option<(usize, usize)>,
 }
 
 impl<'a> SummaryBuilder<'a> {
@@ -599,6 +615,8 @@ impl<'a> SummaryBuilder<'a> {
             joint_limit_excess: 0.0,
             deployed_at: None,
             tip_to_end_max: None,
+            below_safety_steps: 0,
+            tip_at_end_fraction: None,
             largest_deflection: 0.0,
             clamped_steps: 0,
             diverged_at: None,
@@ -624,6 +642,7 @@ impl<'a> SummaryBuilder<'a> {
                 .collect(),
             error_sq: 0.0,
             error_n: 0,
+            task_steps: None,
         }
     }
 
@@ -656,7 +675,7 @@ impl<'a> SummaryBuilder<'a> {
         t: f64,
         m: &Measurement,
         (actual, q, excess): (&[f64], &[f64], f64),
-        controller: &Controller,
+        (controller, status): (&Controller, PlanStatus),
     ) {
         let (scene, robot) = (self.scene, self.robot);
         let s = &mut self.summary;
@@ -680,6 +699,17 @@ impl<'a> SummaryBuilder<'a> {
         if s.deployed_at.is_some() {
             let d = (tip - scene.task.end).norm();
             s.tip_to_end_max = Some(s.tip_to_end_max.map_or(d, |x: f64| x.max(d)));
+        }
+        s.below_safety_steps += usize::from(m.min_clearance < scene.task.safety_distance);
+        let at_end = (tip - scene.task.end).norm() <= AT_END;
+        if status != PlanStatus::Infeasible {
+            if at_end && self.task_steps.is_none() {
+                self.task_steps = Some((0, 0));
+            }
+            if let Some((feasible, there)) = &mut self.task_steps {
+                *feasible += 1;
+                *there += usize::from(at_end);
+            }
         }
         if s.min_clearance.take(m.min_clearance, t)
             && let Some((link, obstacle)) = m.closest
@@ -705,6 +735,9 @@ impl<'a> SummaryBuilder<'a> {
         s.holds = count(Mode::Holding);
         s.retreats = count(Mode::Retreating);
         s.plan_time_us = Stats::of(&self.plan_times);
+        s.tip_at_end_fraction = self
+            .task_steps
+            .map(|(feasible, there)| there as f64 / feasible as f64);
         s.joint_error_rms = if self.error_n > 0 {
             (self.error_sq / self.error_n as f64).sqrt()
         } else {

@@ -20,7 +20,6 @@
 //! as scene files that `gtvp scene` reruns.
 
 pub mod dense;
-pub mod family;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -28,16 +27,15 @@ use std::time::Instant;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
-pub use family::{Family, GeneratedScene, generate};
+pub use crate::scene::family::{Family, GeneratedScene, default_robot, generate};
 
 use crate::planner::validity::check_path;
 use crate::planner::{BaselineParams, ParamError, PathPlanner, PlannerKind, PlanningProblem};
 use crate::robot::SnakeModel;
 use crate::scene::{Scene, Setup};
-use crate::sim::run::{Observer, RunError, RunOptions, StepView, run};
+use crate::sim::run::{RunError, RunOptions, run};
 
-/// The tip is "at x_end" within this (m).
-pub const AT_END: f64 = 0.005;
+pub use crate::sim::run::AT_END;
 /// Spacing of the dense check's samples along the path (m).
 pub const DENSE_SPACING: f64 = 0.0005;
 /// RRT* seeds that make the reference.
@@ -329,59 +327,18 @@ fn valid(pieces: &[crate::planner::Bezier], problem: &PlanningProblem, margin: f
     check_path(pieces, problem, margin).is_valid()
 }
 
-/// What the stress run watches at every step.
-struct Watch {
-    safety: f64,
-    end: crate::geometry::Vec2,
-    below_safety_steps: usize,
-    reached: bool,
-    feasible_steps: usize,
-    at_end_steps: usize,
-}
-
-impl Observer for Watch {
-    fn on_step(&mut self, v: &StepView<'_>) {
-        if v.measurement.min_clearance < self.safety {
-            self.below_safety_steps += 1;
-        }
-        let tip = v
-            .measurement
-            .link_axes
-            .last()
-            .map(|a| a.1)
-            .unwrap_or_default();
-        let at_end = (tip - self.end).norm() <= AT_END;
-        let feasible = v.status != crate::planner::PlanStatus::Infeasible;
-        self.reached |= at_end && feasible;
-        if self.reached && feasible {
-            self.feasible_steps += 1;
-            self.at_end_steps += usize::from(at_end);
-        }
-    }
-}
-
 fn run_scene(setup: &Setup) -> Result<RunOutcome, RunError> {
-    let scene = &setup.scene;
-    let mut watch = Watch {
-        safety: scene.task.safety_distance,
-        end: scene.task.end,
-        below_safety_steps: 0,
-        reached: false,
-        feasible_steps: 0,
-        at_end_steps: 0,
-    };
-    let s = run(setup, &RunOptions::default(), &mut [&mut watch])?;
+    let s = run(setup, &RunOptions::default(), &mut [])?;
     Ok(RunOutcome {
         min_clearance: s.min_clearance.value,
         min_clearance_t: s.min_clearance.t,
         contact_steps: s.contact_steps,
-        below_safety_steps: watch.below_safety_steps,
+        below_safety_steps: s.below_safety_steps,
         infeasible_ticks: s.infeasible_ticks,
         rejected_ticks: s.rejected_ticks,
         retreats: s.retreats,
         diverged_at: s.diverged_at,
-        tip_at_end_fraction: (watch.feasible_steps > 0)
-            .then(|| watch.at_end_steps as f64 / watch.feasible_steps as f64),
+        tip_at_end_fraction: s.tip_at_end_fraction,
     })
 }
 
@@ -447,15 +404,6 @@ impl Totals {
     pub fn completeness(&self) -> Option<f64> {
         (self.reference_found > 0).then(|| self.gtvp_found as f64 / self.reference_found as f64)
     }
-}
-
-/// The robot the families use unless told otherwise: the project's snake.
-pub fn default_robot() -> PathBuf {
-    let local = PathBuf::from("robots/snake.urdf");
-    if local.is_file() {
-        return local;
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/snake.urdf")
 }
 
 /// The table printed at the end: one row per family, and the total.

@@ -1,4 +1,4 @@
-//! Random scene families for `gtvp stress`: scenes of the kinds users write,
+//! Random scene families for `gtvp stress` and `gtvp sweep`: scenes of the kinds users write,
 //! generated as scene-file text (so a failing scene is a file `gtvp scene`
 //! reruns as it is) from a seed and an index alone (so a scene does not
 //! depend on how many are generated, nor on the order they run in).
@@ -19,9 +19,9 @@ use std::fmt::Write as _;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
+use super::MotionLaw;
+use super::motion::Expression;
 use crate::geometry::{Pose2, Shape, ShapeClass, Vec2, point_segment_distance};
-use crate::scene::MotionLaw;
-use crate::scene::motion::Expression;
 
 /// Obstacles keep at least this from x_start, x_end and the feed ray (m).
 pub const ENDPOINT_CLEARANCE: f64 = 0.13;
@@ -136,6 +136,15 @@ struct ObstacleDraw {
     x: String,
     y: String,
     theta: Option<String>,
+}
+
+/// The robot the families use unless told otherwise: the project's snake.
+pub fn default_robot() -> std::path::PathBuf {
+    let local = std::path::PathBuf::from("robots/snake.urdf");
+    if local.is_file() {
+        return local;
+    }
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/snake.urdf")
 }
 
 /// The scene `index` of `family` for `seed`, over `duration` seconds, with
