@@ -9,25 +9,8 @@ use std::process::Command;
 use gtvp::sweep::table::results_table;
 use gtvp::sweep::{Column, SweepSpec, Table, sweep};
 
-/// 2 x 2 planner values x 2 speeds on two scenes, 6 s each: 16 short runs.
-const SPEC: &str = r#"
-description = "test"
-units = "mm"
-duration = 6.0
-scenes = ["crossing"]
-
-[[families]]
-family = "circles"
-count = 1
-seed = 3
-
-[planner]
-scale = [1.3, 1.8]
-order = [3, 5]
-
-[variants]
-speed_scale = [1.0, 2.0]
-"#;
+/// The small sweep both test suites run (16 trials).
+const SPEC: &str = include_str!("data/small_sweep.toml");
 
 fn spec_in(dir: &Path) -> (PathBuf, SweepSpec) {
     std::fs::create_dir_all(dir).expect("dir");
