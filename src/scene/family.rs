@@ -147,6 +147,11 @@ pub fn default_robot() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/snake.urdf")
 }
 
+/// The name of scene `index` of `family` for `seed`.
+pub fn scene_name(family: Family, seed: u64, index: usize) -> String {
+    format!("stress_{}_{seed}_{index}", family.name())
+}
+
 /// The scene `index` of `family` for `seed`, over `duration` seconds, with
 /// the robot at `urdf` (written as given: an absolute path keeps the file
 /// runnable from anywhere).
@@ -176,7 +181,7 @@ pub fn generate(
             obstacles.push(o);
         }
     }
-    let name = format!("stress_{}_{seed}_{index}", family.name());
+    let name = scene_name(family, seed, index);
     let text = scene_text(&name, family, &task, &obstacles, duration, urdf);
     GeneratedScene {
         name,

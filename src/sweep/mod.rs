@@ -57,11 +57,10 @@ pub enum SweepError {
 
 /// The base setup of every distinct scene of the spec, loaded once (a
 /// missing scene or robot is an error before any trial runs).
-pub fn base_setups(spec: &SweepSpec) -> Result<HashMap<String, Setup>, SweepError> {
+pub fn base_setups(spec: &SweepSpec) -> Result<HashMap<SceneSource, Setup>, SweepError> {
     let mut setups = HashMap::new();
     for source in &spec.scenes {
-        let key = format!("{source:?}");
-        if setups.contains_key(&key) {
+        if setups.contains_key(source) {
             continue;
         }
         let setup =
@@ -75,7 +74,7 @@ pub fn base_setups(spec: &SweepSpec) -> Result<HashMap<String, Setup>, SweepErro
                     message: e.to_string(),
                 }
             })?;
-        setups.insert(key, setup);
+        setups.insert(source.clone(), setup);
     }
     Ok(setups)
 }
@@ -85,10 +84,10 @@ pub fn base_setups(spec: &SweepSpec) -> Result<HashMap<String, Setup>, SweepErro
 fn check_trials(
     spec: &SweepSpec,
     trials: &[Trial],
-    setups: &HashMap<String, Setup>,
+    setups: &HashMap<SceneSource, Setup>,
 ) -> Result<(), SweepError> {
     for t in trials {
-        let base = &setups[&format!("{:?}", t.scene)];
+        let base = &setups[&t.scene];
         trial::trial_setup(base, t).map_err(|message| SweepError::Trial {
             spec: spec.path.clone(),
             trial: t.index,
@@ -121,7 +120,7 @@ pub fn sweep(
         trials
             .par_iter()
             .map(|t| {
-                let r = run_trial(&setups[&format!("{:?}", t.scene)], t);
+                let r = run_trial(&setups[&t.scene], t);
                 on_done(&r);
                 r
             })

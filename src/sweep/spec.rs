@@ -101,7 +101,7 @@ struct VariantDef {
 }
 
 /// Where a trial's scene comes from.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub enum SceneSource {
     /// A scene by name or path, as `gtvp scene` takes it.
     File(String),
@@ -111,6 +111,23 @@ pub enum SceneSource {
         seed: u64,
         index: usize,
     },
+}
+
+impl SceneSource {
+    /// The scene's name as the results show it: the file's stem, or the
+    /// generated scene's (`stress_FAMILY_SEED_INDEX`, as `gtvp stress` names it).
+    pub fn name(&self) -> String {
+        match self {
+            SceneSource::File(s) => Path::new(s)
+                .file_stem()
+                .map_or(s.clone(), |n| n.to_string_lossy().into_owned()),
+            SceneSource::Generated {
+                family,
+                seed,
+                index,
+            } => crate::scene::family::scene_name(*family, *seed, *index),
+        }
+    }
 }
 
 /// A checked sweep spec: every list non-empty, every value in its range, SI.

@@ -83,16 +83,7 @@ impl Trial {
 
     /// The scene's name as the results show it.
     pub fn scene_name(&self) -> String {
-        match &self.scene {
-            SceneSource::File(s) => Path::new(s)
-                .file_stem()
-                .map_or(s.clone(), |n| n.to_string_lossy().into_owned()),
-            SceneSource::Generated {
-                family,
-                seed,
-                index,
-            } => format!("stress_{}_{seed}_{index}", family.name()),
-        }
+        self.scene.name()
     }
 
     pub fn family(&self) -> Option<Family> {
