@@ -133,6 +133,17 @@ fn the_cli_writes_parquet_csv_and_heat_maps() {
     }
 }
 
+/// `gtvp sweep SPEC` refusing the spec: exit 1, and its message.
+fn refused(spec: &Path) -> String {
+    let run = Command::new(env!("CARGO_BIN_EXE_gtvp"))
+        .args(["sweep", &spec.display().to_string(), "--quiet"])
+        .output()
+        .expect("gtvp runs");
+    let stderr = String::from_utf8_lossy(&run.stderr).into_owned();
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    stderr
+}
+
 #[test]
 fn a_bad_spec_is_an_error_with_file_line_and_field() {
     let dir = scratch("sweep_bad");
@@ -143,12 +154,7 @@ fn a_bad_spec_is_an_error_with_file_line_and_field() {
         "scenes = [\"crossing\"]\n[planner]\nscale = [1.3, 0.5]\n",
     )
     .expect("write");
-    let run = Command::new(env!("CARGO_BIN_EXE_gtvp"))
-        .args(["sweep", &path.display().to_string(), "--quiet"])
-        .output()
-        .expect("gtvp runs");
-    let stderr = String::from_utf8_lossy(&run.stderr);
-    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    let stderr = refused(&path);
     assert!(
         stderr.contains(
             "bad.toml:3:9: [planner], field `scale`: 0.5: must be a number of at least 1"
@@ -156,12 +162,7 @@ fn a_bad_spec_is_an_error_with_file_line_and_field() {
         "{stderr}"
     );
     std::fs::write(&path, "scenes = [\"no_such_scene\"]\n").expect("write");
-    let run = Command::new(env!("CARGO_BIN_EXE_gtvp"))
-        .args(["sweep", &path.display().to_string(), "--quiet"])
-        .output()
-        .expect("gtvp runs");
-    let stderr = String::from_utf8_lossy(&run.stderr);
-    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    let stderr = refused(&path);
     assert!(
         stderr.contains("scene `no_such_scene`: ") && stderr.contains("no scene of that name"),
         "{stderr}"
