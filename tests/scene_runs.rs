@@ -162,26 +162,22 @@ fn fast_crossing_retreats_early_and_keeps_the_safety_distance() {
 
 /// Issue 9's 200 s continuation of the five motion laws, run in full. GTVP
 /// finds a plan at every replan (the side search and the guided fallback),
-/// and the body never touches; it still comes below the safety distance
-/// after 100 s, where the obstacles move onto the path it retreats along,
-/// and the controller says so ("no safe command") instead of hiding it.
+/// and the body keeps the safety distance at every step: the star moves onto
+/// the path after 100 s, and the controller leaves before it does (every
+/// command keeps a full retreat open in the forecast). Before that rule the
+/// body came within 6.0 mm, retreating along its old path at t = 103.3 s.
 #[test]
-fn five_obstacles_200_plans_throughout_and_never_touches() {
+fn five_obstacles_200_plans_throughout_and_keeps_the_safety_distance() {
     let s = run_scene("five_obstacles_200");
     assert_eq!(s.infeasible_ticks, 0);
     assert_eq!(s.contact_steps, 0);
     assert!(s.diverged_at.is_none());
-    // Up to 100 s it is the reference scene: the closest approach comes after.
     assert!(
-        s.min_clearance.t > 100.0,
-        "closest at t = {}",
+        s.min_clearance.value >= s.safety_distance,
+        "clearance {} at t = {}",
+        s.min_clearance.value,
         s.min_clearance.t
     );
-    if s.min_clearance.value < s.safety_distance {
-        assert!(
-            !s.unavoidable.is_empty(),
-            "below the safety distance at t = {} without a reported moment",
-            s.min_clearance.t
-        );
-    }
+    assert_eq!(s.below_safety_steps, 0);
+    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
 }

@@ -6,7 +6,8 @@
 //! violates its certificate under the independent dense check). Safety of
 //! the runs is asserted against the figures measured when the predictive
 //! controller landed (a ratchet: they may only improve), since the
-//! controller does not yet keep the safety distance in every scene.
+//! controller does not yet keep the safety distance in every scene (2 of
+//! these 100 still come below it).
 
 use std::path::PathBuf;
 
@@ -50,11 +51,12 @@ fn a_seeded_stress_of_100_scenes_is_complete_and_certified() {
     // Every family is drawn, and the blocked family has instants without a path.
     assert_eq!(t.instants, 500);
     assert!(t.reference_found < t.instants, "{t:?}");
-    // The ratchet on the runs (seed 1, 30 s): measured 23 failing scenes of
-    // 100 (9 with contacts, 2 diverged) when the predictive controller landed.
-    assert!(t.contact_scenes <= 10, "{t:?}");
-    assert!(t.below_safety_scenes <= 25, "{t:?}");
-    assert!(t.diverged_scenes <= 2, "{t:?}");
+    // The ratchet on the runs (seed 1, 30 s): 23 failing scenes of 100 (9
+    // with contacts, 2 diverged) when the predictive controller landed; 2
+    // (no contact) once every command kept a full retreat open.
+    assert_eq!(t.contact_scenes, 0, "{t:?}");
+    assert!(t.below_safety_scenes <= 2, "{t:?}");
+    assert_eq!(t.diverged_scenes, 0, "{t:?}");
 }
 
 #[test]

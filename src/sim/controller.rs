@@ -9,7 +9,19 @@
 //! least `safety_distance + hold_buffer` clear of every obstacle, and else
 //! retreats along its own path (feeding backwards, follow-the-leader in
 //! reverse) until it is clear again; it redeploys as soon as a plan can be
-//! adopted. Each hold and retreat is recorded as an interval. That is
+//! adopted. Each hold and retreat is recorded as an interval.
+//!
+//! Every command keeps a way out open (a backup manoeuvre, checked on the
+//! predicted obstacles): deploying on a new plan for one replan period, or
+//! holding for one, and then retreating at full speed must keep the safety
+//! distance (plus [`PREDICT_BUFFER`]) over the whole retreat. A command that
+//! fails it is not taken: the body holds, or retreats while the retreat is
+//! still safe, instead of waiting until the side flips with an obstacle
+//! already on its way back. Near the end of the run, plans ahead that reach
+//! the end and keep the body clear are a way out too (nothing needs a
+//! retreat after the run). When a side switch through the body is foreseen
+//! and the way out closes, the retreat is committed: no plan is adopted
+//! until the tip is behind the switch. That is
 //! [`Adoption::Checked`], the default; [`Adoption::Always`] takes every
 //! feasible plan, as the paper's manipulator does, to show what a planner's
 //! paths do to the body.
@@ -43,11 +55,11 @@ const MAX_HORIZON: f64 = 10.0;
 /// Events for one obstacle closer together than this (s) are one event.
 const EVENT_GAP: f64 = 1.0;
 /// How far ahead the controller plans on the predicted obstacles (s).
-const LOOK_AHEAD: [f64; 8] = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0];
+const LOOK_AHEAD: [f64; 10] = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
 /// Planning ahead goes this much beyond a full retreat's time (s): the held
 /// path must be left before the obstacle closes in on it, not only before
 /// the switch.
-const LOOK_FURTHER: f64 = 2.0;
+const LOOK_FURTHER: f64 = 4.0;
 /// Time to react (a replan, the blend, tracking) added to a retreat's (s).
 const REACTION: f64 = 0.4;
 
@@ -241,6 +253,22 @@ pub struct Controller {
     ahead: Option<Ahead>,
     /// The time of the latest advance (s).
     now: f64,
+    /// A retreat for the side switch ahead is under way: no plan is adopted
+    /// until the tip is behind the switch or the switch is no longer foreseen.
+    committed: bool,
+}
+
+/// What planning ahead on the predicted obstacles found.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Outlook {
+    /// A side switch through the body.
+    switch: Option<Ahead>,
+    /// Every plan ahead up to the horizon is certified and passes the
+    /// obstacles near the body on the held path's sides, and the body placed
+    /// on it keeps the safety distance (plus [`PREDICT_BUFFER`]) from the
+    /// predicted obstacles: replanning as now is a way out, and deploying
+    /// need not keep a full retreat open.
+    replanning_keeps_clear: bool,
 }
 
 /// A side switch through the body (or no path) that planning ahead foresees.
@@ -316,6 +344,7 @@ impl Controller {
             body_length: robot.body_length(),
             ahead: None,
             now: 0.0,
+            committed: false,
         }
     }
 
@@ -400,10 +429,20 @@ impl Controller {
         };
         let plan_time_us = started.elapsed().as_secs_f64() * 1e6;
         let looking = Instant::now();
-        self.ahead = match self.config.adoption {
+        let outlook = match self.config.adoption {
             Adoption::Checked => self.look_ahead(problem),
-            Adoption::Always => None,
+            Adoption::Always => Outlook::default(),
         };
+        self.ahead = outlook.switch;
+        if self.ahead.is_none() || self.s_tip <= self.ahead.map_or(0.0, |a| a.tip_at_most) {
+            self.committed = false;
+        }
+        if self.committed
+            && let Some(a) = &mut self.ahead
+        {
+            // A retreat begun for this switch goes on until the tip is behind it.
+            a.urgent = true;
+        }
         self.keep_the_way_out_open();
         let look_ahead_us = looking.elapsed().as_secs_f64() * 1e6;
         let mut jump = 0.0;
@@ -422,6 +461,20 @@ impl Controller {
                 foreseen = true;
                 acceptable = false;
             }
+            if acceptable
+                && self.config.adoption == Adoption::Checked
+                && !outlook.replanning_keeps_clear
+                && !self.way_out_stays_open(&path, s_tip, self.config.deploy_speed)
+            {
+                // Neither replanning as now nor retreating after a period of
+                // deploying on it keeps the distance in the forecast.
+                foreseen = true;
+                acceptable = false;
+                if let Some(a) = &mut self.ahead {
+                    a.urgent = true;
+                    self.committed = true;
+                }
+            }
             if acceptable || self.config.adoption == Adoption::Always {
                 self.pieces = plan.pieces.clone();
                 self.path = path;
@@ -433,6 +486,7 @@ impl Controller {
                     self.blend = Some((self.commanded.clone(), BLEND));
                 }
                 adopted = true;
+                self.retreat_was_safe = true;
             }
         }
         self.rejection = match (adopted, plan.status) {
@@ -581,8 +635,9 @@ impl Controller {
     /// [`PREDICT_BUFFER`]) over the horizon (the way out stays open):
     /// holding is preferred, retreating next; a path on the other side (a
     /// jump) needs the body retracted, so there retreating comes first. When
-    /// neither is safe, the one with the larger predicted clearance is taken
-    /// and the moment is recorded.
+    /// neither is safe, the retreat is taken while it keeps the safety
+    /// distance itself (holding only postpones it), else the one with the
+    /// larger predicted clearance, and the moment is recorded.
     fn foreseen_mode(&mut self, t: f64, obstacles: &[Obstacle]) -> Mode {
         if self.s_tip <= 0.0 {
             return Mode::Holding;
@@ -591,8 +646,9 @@ impl Controller {
             Some(a) if a.urgent && self.s_tip > a.tip_at_most => Mode::Retreating,
             _ => self.reactive_mode(obstacles),
         };
-        if wanted != Mode::Retreating {
-            return wanted;
+        if wanted == Mode::Holding && self.way_out_stays_open(&self.path, self.s_tip, 0.0) {
+            self.retreat_was_safe = true;
+            return Mode::Holding;
         }
         // Never retreat a link through where an obstacle will be: when the
         // retreat comes below the safety distance in the forecast and
@@ -604,12 +660,18 @@ impl Controller {
             Mode::Retreating
         } else {
             let retreat = self.foresee(&path, self.s_tip, (0.0, 0.0), f64::NEG_INFINITY);
-            let hold = self.foresee(
-                &path,
-                self.s_tip,
-                (0.0, self.config.replan_period),
-                f64::NEG_INFINITY,
-            );
+            // Holding only postpones the retreat: it wins only when the
+            // retreat now would break the safety distance and waiting keeps more.
+            let hold = if retreat.0 >= safety {
+                (f64::NEG_INFINITY, None)
+            } else {
+                self.foresee(
+                    &path,
+                    self.s_tip,
+                    (0.0, self.config.replan_period),
+                    f64::NEG_INFINITY,
+                )
+            };
             let (best, mode) = if retreat.0 >= hold.0 {
                 (retreat, Mode::Retreating)
             } else {
@@ -623,6 +685,17 @@ impl Controller {
         mode
     }
 
+    /// Moving the tip along `path` from `s0` at `speed` (m/s; 0 holds) for one
+    /// replan period and then retreating at full speed keeps the safety
+    /// distance (plus [`PREDICT_BUFFER`]) in the forecast: the command
+    /// leaves the way out open.
+    fn way_out_stays_open(&self, path: &ArcLengthPath, s0: f64, speed: f64) -> bool {
+        let floor = self.config.safety_distance + PREDICT_BUFFER;
+        self.foresee(path, s0, (speed, self.config.replan_period), floor)
+            .0
+            >= floor
+    }
+
     /// With a side switch ahead the body will have to retreat along the path
     /// it holds: once holding one more replan period and then retreating at
     /// full speed would come within the safety distance (plus
@@ -632,11 +705,7 @@ impl Controller {
         if ahead.urgent || self.s_tip <= ahead.tip_at_most {
             return;
         }
-        let floor = self.config.safety_distance + PREDICT_BUFFER;
-        let path = std::mem::take(&mut self.path);
-        let way_out = self.foresee(&path, self.s_tip, (0.0, self.config.replan_period), floor);
-        self.path = path;
-        if way_out.0 < floor {
+        if !self.way_out_stays_open(&self.path, self.s_tip, 0.0) {
             self.ahead = Some(Ahead {
                 urgent: true,
                 ..ahead
@@ -648,20 +717,30 @@ impl Controller {
     /// its memory is left as it is), at the instants of [`LOOK_AHEAD`] up to
     /// about the time a full retreat takes. The first predicted plan that
     /// passes an obstacle near the body on the other side than the held path
-    /// does says how far back the tip must be by then: behind that obstacle, by its size, the margin and a
-    /// link. When retracting that far takes as long as is left, it is urgent.
-    fn look_ahead(&mut self, problem: &PlanningProblem) -> Option<Ahead> {
+    /// does says how far back the tip must be by then: behind that obstacle,
+    /// by its size, the margin and a link. When retracting that far takes as
+    /// long as is left, it is urgent. Without a switch, the body is placed on
+    /// each plan ahead (the tip where deploying takes it) to see whether
+    /// replanning as now keeps it clear.
+    fn look_ahead(&mut self, problem: &PlanningProblem) -> Outlook {
+        let mut outlook = Outlook {
+            switch: None,
+            replanning_keeps_clear: true,
+        };
         if self.s_tip <= 0.0 || self.path.is_empty() || self.forecast.is_empty() {
-            return None;
+            return outlook;
         }
         let retreat = self.config.retreat_speed;
         // No further than a full retreat takes, nor past the end of the run.
         let left = self.config.end_time - self.now;
-        let horizon =
-            (self.s_tip.min(self.body_length) / retreat + REACTION + LOOK_FURTHER).min(left);
+        let needed = self.s_tip.min(self.body_length) / retreat + REACTION + LOOK_FURTHER;
+        let horizon = needed.min(left);
+        // Replanning is a way out only when the plans ahead reach the end of the run.
+        outlook.replanning_keeps_clear = left <= needed;
         if horizon < LOOK_AHEAD[0] {
-            return None;
+            return outlook;
         }
+        let floor = self.config.safety_distance + PREDICT_BUFFER;
         let mut fork = self.planner.fork();
         let held = self.path.points();
         for &tau in LOOK_AHEAD.iter().filter(|&&tau| tau <= horizon) {
@@ -681,37 +760,71 @@ impl Controller {
                 obstacles,
                 ..problem.clone()
             };
-            // Infeasible ahead says little (the quick plan has no fallback): look further.
+            // Infeasible ahead says little (the quick plan has no fallback):
+            // look further, but replanning is then no proven way out.
             let Some(plan) = fork.plan_ahead(&predicted).filter(|p| p.is_feasible()) else {
+                outlook.replanning_keeps_clear = false;
                 continue;
             };
             let future = ArcLengthPath::from_pieces(&plan.pieces);
-            let mut tip_at_most = f64::INFINITY;
-            for o in &predicted.obstacles {
-                let (c, r) = o.shape.bounding_circle();
-                let Some(now) = side_of(held, c, self.s_tip) else {
-                    continue;
-                };
-                // Only obstacles the deployed body passes near.
-                if now.distance - r > self.link_lengths_max + 2.0 * plan.margin {
-                    continue;
-                }
-                let switched =
-                    side_of(future.points(), c, f64::INFINITY).is_some_and(|f| f.sign != now.sign);
-                if switched {
-                    let back = (now.arc - r - plan.margin - self.link_lengths_max).max(0.0);
-                    tip_at_most = tip_at_most.min(back);
-                }
-            }
+            let tip_at_most = self.tip_at_most(held, &future, &predicted.obstacles, plan.margin);
             if tip_at_most < self.s_tip {
                 let needed = (self.s_tip - tip_at_most) / retreat + REACTION;
-                return Some(Ahead {
+                outlook.switch = Some(Ahead {
                     tip_at_most,
                     urgent: needed >= tau,
                 });
+                outlook.replanning_keeps_clear = false;
+                return outlook;
+            }
+            if outlook.replanning_keeps_clear {
+                let at_end = self.s_tip >= self.path.length() - 1e-9;
+                let s = if at_end {
+                    future.length()
+                } else {
+                    (self.s_tip + self.config.deploy_speed * tau).min(future.length())
+                };
+                let body = self.mapping.targets(&future, s);
+                let clear = body_clearance(
+                    &body.realized,
+                    shapes(&predicted.obstacles),
+                    self.link_radius,
+                );
+                outlook.replanning_keeps_clear = clear >= floor && body.clamped == 0;
             }
         }
-        None
+        outlook
+    }
+
+    /// How far back the tip must be for the body to move from the `held`
+    /// path onto `future` without a jump: behind every obstacle near the
+    /// deployed body that `future` passes on the other side (infinite when
+    /// there is none).
+    fn tip_at_most(
+        &self,
+        held: &[Vec2],
+        future: &ArcLengthPath,
+        obstacles: &[Obstacle],
+        margin: f64,
+    ) -> f64 {
+        let mut tip_at_most = f64::INFINITY;
+        for o in obstacles {
+            let (c, r) = o.shape.bounding_circle();
+            let Some(now) = side_of(held, c, self.s_tip) else {
+                continue;
+            };
+            // Only obstacles the deployed body passes near.
+            if now.distance - r > self.link_lengths_max + 2.0 * margin {
+                continue;
+            }
+            let switched =
+                side_of(future.points(), c, f64::INFINITY).is_some_and(|f| f.sign != now.sign);
+            if switched {
+                let back = (now.arc - r - margin - self.link_lengths_max).max(0.0);
+                tip_at_most = tip_at_most.min(back);
+            }
+        }
+        tip_at_most
     }
 
     fn record_unavoidable(
