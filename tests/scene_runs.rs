@@ -181,3 +181,49 @@ fn five_obstacles_200_plans_throughout_and_keeps_the_safety_distance() {
     assert_eq!(s.below_safety_steps, 0);
     assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
 }
+
+/// Regression from `gtvp stress --seed 1` (stress_circles_1_40): the adopted
+/// paths bent sharper than the joints can (1.84 rad against 1.57 rad), and
+/// the clamped body touched an obstacle at t = 48.7 s. Plans the body cannot
+/// follow are refused now: no joint is ever clamped, and the body keeps the
+/// safety distance (it does not reach x_end: most plans here stay too sharp
+/// near x_start even with the margin raised).
+#[test]
+fn kinked_circles_refuses_paths_the_joints_cannot_follow() {
+    let s = run_scene("kinked_circles");
+    assert_eq!(s.clamped_steps, 0);
+    assert!(s.largest_deflection <= std::f64::consts::FRAC_PI_2 + 1e-9);
+    assert_eq!(s.contact_steps, 0);
+    assert!(
+        s.min_clearance.value >= s.safety_distance,
+        "clearance {} at t = {}",
+        s.min_clearance.value,
+        s.min_clearance.t
+    );
+    let unfollowable = s
+        .rejected_by
+        .iter()
+        .find(|(w, _)| *w == gtvp::sim::controller::Rejection::Unfollowable)
+        .map_or(0, |(_, n)| *n);
+    assert!(unfollowable > 0, "{:?}", s.rejected_by);
+}
+
+/// Regression from `gtvp stress --seed 1` (stress_crossing_1_16): a star
+/// crosses the line near x_end; the body stayed deployed until the side
+/// switched and came within 0.5 mm at t = 13.70 s. Keeping a full retreat
+/// open in the forecast makes it leave in time.
+#[test]
+fn star_crossing_late_leaves_before_the_switch() {
+    let s = run_scene("star_crossing_late");
+    assert_eq!(s.contact_steps, 0);
+    assert!(
+        s.min_clearance.value >= s.safety_distance,
+        "clearance {} at t = {}",
+        s.min_clearance.value,
+        s.min_clearance.t
+    );
+    assert_eq!(s.below_safety_steps, 0);
+    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert!(s.deployed_at.is_some());
+    assert_eq!(s.clamped_steps, 0);
+}

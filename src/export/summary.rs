@@ -3,6 +3,7 @@
 use serde_json::{Value, json};
 
 use crate::scene::Scene;
+use crate::sim::controller::Rejection;
 use crate::sim::run::{Minimum, RunSummary};
 
 fn minimum(m: &Minimum, per_metre: f64) -> Value {
@@ -24,6 +25,13 @@ fn task_json(summary: &RunSummary) -> Value {
 
 pub fn summary_json(summary: &RunSummary, scene: &Scene) -> Value {
     let per_metre = scene.units.from_si();
+    // Infeasible ticks are counted on their own.
+    let rejected: serde_json::Map<String, Value> = summary
+        .rejected_by
+        .iter()
+        .filter(|(w, _)| *w != Rejection::Infeasible)
+        .map(|(w, n)| (w.name().to_string(), json!(n)))
+        .collect();
     let mut value = json!({
         "scene": summary.scene,
         "robot": summary.robot,
@@ -86,6 +94,8 @@ pub fn summary_json(summary: &RunSummary, scene: &Scene) -> Value {
         "sim_seconds_per_wall_second": summary.sim_seconds_per_wall_second,
         "check_failures": summary.check_failures(),
     });
+    // Beside the macro: one more key in it passes serde_json's recursion limit.
+    value["rejected_by"] = Value::Object(rejected);
     value["task"] = task_json(summary);
     value
 }
@@ -179,7 +189,12 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
     );
     line(
         "infeasible / rejected ticks",
-        format!("{} / {}", summary.infeasible_ticks, summary.rejected_ticks),
+        format!(
+            "{} / {}{}",
+            summary.infeasible_ticks,
+            summary.rejected_ticks,
+            rejected_by(summary)
+        ),
     );
     let events: Vec<String> = summary
         .unavoidable
@@ -272,4 +287,19 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
         );
     }
     t
+}
+
+/// The rejected ticks by why, e.g. " (jump 10, foreseen 7)"; empty when none.
+fn rejected_by(summary: &RunSummary) -> String {
+    let reasons: Vec<String> = summary
+        .rejected_by
+        .iter()
+        .filter(|(_, n)| *n > 0)
+        .map(|(w, n)| format!("{} {n}", w.name().replace('_', " ")))
+        .collect();
+    if reasons.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", reasons.join(", "))
+    }
 }

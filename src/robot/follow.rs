@@ -128,6 +128,59 @@ impl ArcLengthPath {
     }
 }
 
+impl ArcLengthPath {
+    /// The first point after arc length `s` that is `chord` away from `from`
+    /// (searching forwards), with its arc length; `None` when the path's end
+    /// is reached first.
+    pub fn forward_chord(&self, s: f64, from: Vec2, chord: f64) -> Option<(f64, Vec2)> {
+        let n = self.points.len();
+        if n < 2 {
+            return None;
+        }
+        let mut i = self.segment_at(s);
+        let mut lo = (s, self.interpolate(i, s));
+        loop {
+            let hi = (self.s[i + 1], self.points[i + 1]);
+            if (hi.1 - from).norm() >= chord {
+                // |a + (b - a) f - from| = chord has its root on [lo, hi].
+                let (a, b) = (lo.1, hi.1);
+                let d = b - a;
+                let e = a - from;
+                let (qa, qb, qc) = (
+                    d.norm_squared(),
+                    2.0 * d.dot(&e),
+                    e.norm_squared() - chord * chord,
+                );
+                let f = if qa > 0.0 {
+                    ((-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                return Some((lo.0 + (hi.0 - lo.0) * f, a + d * f));
+            }
+            if i + 2 >= n {
+                return None;
+            }
+            lo = hi;
+            i += 1;
+        }
+    }
+}
+
+/// A path the body cannot lie on: with its node at arc length `arc` (m,
+/// negative on the feed ray behind x_start), a joint would have to deflect
+/// by `deflection` (rad) beyond its `limit`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unfollowable {
+    pub arc: f64,
+    pub deflection: f64,
+    pub limit: f64,
+}
+
+/// Spacing of the node positions the followability check tries (m): a
+/// tenth of the sampled polyline's pieces, well below the 155 mm links.
+const FOLLOW_STEP: f64 = 0.004;
+
 /// Joint targets for one body pose.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct BodyTargets {
@@ -243,6 +296,60 @@ impl FollowTheLeader {
         }
     }
 
+    /// Whether the body can lie on `path` with its tip anywhere along it and
+    /// every joint within its limits (follow-the-leader never clamps).
+    ///
+    /// A joint's deflection depends only on where its node is: it is the
+    /// angle between the chord back to the previous node (on the path or on
+    /// the feed ray) and the chord ahead to the next. So every node position
+    /// from the feed ray up to a link before the end is tried, every
+    /// [`FOLLOW_STEP`], for each distinct pair of link lengths meeting at a
+    /// joint, against the tightest limit of the joints where that pair meets.
+    pub fn followable(&self, path: &ArcLengthPath) -> Result<(), Unfollowable> {
+        if path.is_empty() {
+            return Ok(());
+        }
+        let mut pairs: Vec<(f64, f64, f64)> = Vec::new();
+        for (k, &(lo, hi)) in self.limits.iter().enumerate() {
+            let behind = self.lengths[k.saturating_sub(1)];
+            let ahead = self.lengths[k];
+            let limit = (-lo).min(hi);
+            match pairs.iter_mut().find(|p| p.0 == behind && p.1 == ahead) {
+                Some(p) => p.2 = p.2.min(limit),
+                None => pairs.push((behind, ahead, limit)),
+            }
+        }
+        for (behind, ahead, limit) in pairs {
+            // The feed ray in front of the path, long enough for both chords.
+            let lead = behind + ahead;
+            let mut points = Vec::with_capacity(path.points().len() + 1);
+            points.push(self.start - self.direction * lead);
+            points.extend_from_slice(path.points());
+            let extended = ArcLengthPath::from_points(points);
+            let mut u = lead - ahead;
+            while u <= extended.length() {
+                let node = extended.at(u);
+                let Some((_, next)) = extended.forward_chord(u, node, ahead) else {
+                    break;
+                };
+                let back = extended
+                    .back_chord(u, node, behind)
+                    .map_or(self.direction, |(_, p)| node - p);
+                let fore = next - node;
+                let deflection = cross(back, fore).atan2(back.dot(&fore)).abs();
+                if deflection > limit {
+                    return Err(Unfollowable {
+                        arc: u - lead,
+                        deflection,
+                        limit,
+                    });
+                }
+                u += FOLLOW_STEP;
+            }
+        }
+        Ok(())
+    }
+
     /// The point on the ray behind x_start (x_start - d sigma, sigma >= 0) at distance `chord` from `from`.
     fn behind_start(&self, from: Vec2, chord: f64) -> Vec2 {
         let e = self.start - from;
@@ -345,6 +452,55 @@ mod tests {
             assert!(p.y.abs() < 1e-12, "waiting nodes lie on the ray");
         }
         assert!((t.feed - t.nodes[0].x).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_arc_is_followable_exactly_when_its_chord_deflection_is_within_the_limit() {
+        // On a circle of radius r, chords of l deflect by 2 asin(l / 2r).
+        let (r, l): (f64, f64) = (0.2, 0.155);
+        let deflection = 2.0 * (l / (2.0 * r)).asin();
+        let path = arc(r, 2.0);
+        for (limit, followable) in [(deflection + 0.01, true), (deflection - 0.01, false)] {
+            let snake = robot(12, l, limit);
+            let f = FollowTheLeader::new(&snake, Vec2::zeros(), Vec2::new(1.0, 0.0));
+            let check = f.followable(&path);
+            assert_eq!(check.is_ok(), followable, "limit {limit}: {check:?}");
+            if let Err(u) = check {
+                assert!((u.deflection - deflection).abs() < 0.01, "{u:?}");
+                assert!(u.arc > 0.0 && u.arc < path.length(), "{u:?}");
+            }
+            // And the targets agree: the tip at the end of the arc clamps exactly when refused.
+            let t = f.targets(&path, path.length());
+            assert_eq!(t.clamped == 0, followable);
+        }
+    }
+
+    #[test]
+    fn a_kink_between_two_straight_legs_is_refused_where_it_is() {
+        // Two legs meeting at 100 degrees, 0.5 m from x_start.
+        let turn = 100f64.to_radians();
+        let corner = Vec2::new(0.5, 0.0);
+        let pts: Vec<Vec2> = (0..=100)
+            .map(|i| Vec2::new(0.5 * i as f64 / 100.0, 0.0))
+            .chain(
+                (1..=100)
+                    .map(|i| corner + Vec2::new(turn.cos(), turn.sin()) * (0.5 * i as f64 / 100.0)),
+            )
+            .collect();
+        let path = ArcLengthPath::from_points(pts);
+        let snake = robot(12, 0.155, 90f64.to_radians());
+        let f = FollowTheLeader::new(&snake, Vec2::zeros(), Vec2::new(1.0, 0.0));
+        let u = f.followable(&path).expect_err("a 100-degree kink");
+        // The first node position refused is where the chords across the corner pass 90 degrees:
+        // just before it (at the corner itself they deflect by the full 100).
+        assert!(u.arc > 0.5 - 0.155 && u.arc <= 0.5, "{u:?}");
+        assert!(
+            u.deflection > u.limit && u.deflection <= turn + 1e-9,
+            "{u:?}"
+        );
+        // The straight start is fine: the feed ray and the path's first leg line up.
+        let straight = ArcLengthPath::from_points(vec![Vec2::zeros(), Vec2::new(1.0, 0.0)]);
+        assert_eq!(f.followable(&straight), Ok(()));
     }
 
     #[test]

@@ -1,7 +1,9 @@
 //! The controller: replans, adopts a path, moves the tip along it, and turns
 //! the body's pose into joint targets (follow-the-leader).
 //!
-//! A new plan is adopted when it is certified (or repaired) and moving the
+//! A new plan is adopted when it is certified (or repaired), the body can
+//! follow it (every joint within its URDF limit at every tip position,
+//! [`FollowTheLeader::followable`]) and moving the
 //! body onto it does not make any key node jump by more than `jump_limit`;
 //! a jump means the path switched to the other side of an obstacle through the
 //! body (an obstacle crossing the start-end line does that). Otherwise the
@@ -41,6 +43,8 @@ const MARGIN_RETRIES: usize = 3;
 const BLEND: f64 = 0.1;
 /// Distance over which the tip decelerates before x_end (m).
 const ARRIVAL: f64 = 0.1;
+/// The margin raise (m) per retry when the body cannot follow the plan.
+const FOLLOW_RAISE: f64 = 0.02;
 /// Per replan, a remembered extra margin shrinks by this much (m).
 const MARGIN_RELAX: f64 = 0.0005;
 /// Step of the predicted timeline (s).
@@ -258,6 +262,19 @@ pub struct Controller {
     committed: bool,
 }
 
+/// A plan and the body placed on it.
+struct Placed {
+    plan: Plan,
+    /// The body's targets on the plan's path, the path, the tip's arc length.
+    body: Option<(BodyTargets, ArcLengthPath, f64)>,
+    /// Clearance of the placed body (m; -inf when infeasible).
+    clear: f64,
+    /// The body can follow the path within its joint limits.
+    followable: bool,
+    /// Time inside the planner (us).
+    planner_us: f64,
+}
+
 /// What planning ahead on the predicted obstacles found.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct Outlook {
@@ -282,6 +299,25 @@ struct Ahead {
 }
 
 impl Rejection {
+    pub const ALL: [Rejection; 5] = [
+        Rejection::Infeasible,
+        Rejection::TooClose,
+        Rejection::Jump,
+        Rejection::Foreseen,
+        Rejection::Unfollowable,
+    ];
+
+    /// The name in summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            Rejection::Infeasible => "infeasible",
+            Rejection::TooClose => "too_close",
+            Rejection::Jump => "jump",
+            Rejection::Foreseen => "foreseen",
+            Rejection::Unfollowable => "unfollowable",
+        }
+    }
+
     /// Why, in words, for the recording's event log.
     pub fn describe(self) -> &'static str {
         match self {
@@ -289,6 +325,7 @@ impl Rejection {
             Rejection::TooClose => "the body on it would come too close to an obstacle",
             Rejection::Jump => "the body would have to jump: the path switched sides through it",
             Rejection::Foreseen => "deploying on it comes too close in the forecast",
+            Rejection::Unfollowable => "a joint would have to bend beyond its limit along it",
         }
     }
 }
@@ -305,6 +342,8 @@ pub enum Rejection {
     Jump,
     /// Deploying on it would bring the body too close in the forecast.
     Foreseen,
+    /// Somewhere along it a joint would have to bend beyond its URDF limit.
+    Unfollowable,
 }
 
 impl Controller {
@@ -394,108 +433,34 @@ impl Controller {
     /// `MARGIN_RETRIES` times; the raise is remembered and relaxes over ticks.
     pub fn replan(&mut self, problem: &PlanningProblem) -> ReplanReport {
         let started = Instant::now();
-        let need = self.config.safety_distance + self.config.hold_buffer;
-        self.extra_margin = (self.extra_margin - MARGIN_RELAX).max(0.0);
-        let mut attempt = 0;
-        let mut planner_us = 0.0;
-        let (plan, candidate, path, s_tip, clear) = loop {
-            let planning = Instant::now();
-            let mut plan = self.planner.plan(problem, self.extra_margin);
-            if plan.status == PlanStatus::Infeasible && self.extra_margin > 0.0 {
-                // The raise itself may be what cannot be met: fall back to the planner's own margin.
-                self.extra_margin = 0.0;
-                plan = self.planner.plan(problem, 0.0);
-            }
-            planner_us += planning.elapsed().as_secs_f64() * 1e6;
-            if plan.status == PlanStatus::Infeasible {
-                break (plan, None, None, 0.0, f64::NEG_INFINITY);
-            }
-            let path = ArcLengthPath::from_pieces(&plan.pieces);
-            let s_tip = self.tip_on(&path);
-            let candidate = self.mapping.targets(&path, s_tip);
-            let clear = body_clearance(
-                &candidate.realized,
-                shapes(&problem.obstacles),
-                self.link_radius,
-            );
-            if clear >= need
-                || attempt == MARGIN_RETRIES
-                || self.config.adoption == Adoption::Always
-            {
-                break (plan, Some(candidate), Some(path), s_tip, clear);
-            }
-            attempt += 1;
-            self.extra_margin += need - clear + 0.002;
-        };
+        let placed = self.plan_and_place(problem);
         let plan_time_us = started.elapsed().as_secs_f64() * 1e6;
         let looking = Instant::now();
-        let outlook = match self.config.adoption {
-            Adoption::Checked => self.look_ahead(problem),
-            Adoption::Always => Outlook::default(),
-        };
-        self.ahead = outlook.switch;
-        if self.ahead.is_none() || self.s_tip <= self.ahead.map_or(0.0, |a| a.tip_at_most) {
-            self.committed = false;
-        }
-        if self.committed
-            && let Some(a) = &mut self.ahead
-        {
-            // A retreat begun for this switch goes on until the tip is behind it.
-            a.urgent = true;
-        }
-        self.keep_the_way_out_open();
+        let outlook = self.update_outlook(problem);
         let look_ahead_us = looking.elapsed().as_secs_f64() * 1e6;
+        let Placed {
+            plan,
+            body,
+            clear,
+            followable,
+            planner_us,
+        } = placed;
         let mut jump = 0.0;
-        let mut adopted = false;
-        let mut foreseen = false;
-        if let (Some(candidate), Some(path)) = (candidate, path) {
+        let mut rejection = Some(Rejection::Infeasible);
+        if let Some((candidate, path, s_tip)) = body {
             jump = max_displacement(&candidate.realized, &self.targets.realized);
-            let mut acceptable = jump <= self.config.jump_limit && clear >= need;
-            if acceptable
-                && self
-                    .ahead
-                    .as_ref()
-                    .is_some_and(|a| a.urgent && s_tip > a.tip_at_most)
-            {
-                // The plan ahead switches sides through the body: get out of the way first.
-                foreseen = true;
-                acceptable = false;
-            }
-            if acceptable
-                && self.config.adoption == Adoption::Checked
-                && !outlook.replanning_keeps_clear
-                && !self.way_out_stays_open(&path, s_tip, self.config.deploy_speed)
-            {
-                // Neither replanning as now nor retreating after a period of
-                // deploying on it keeps the distance in the forecast.
-                foreseen = true;
-                acceptable = false;
-                if let Some(a) = &mut self.ahead {
-                    a.urgent = true;
-                    self.committed = true;
+            rejection = match self.config.adoption {
+                Adoption::Checked => {
+                    self.verdict(&path, s_tip, (jump, clear, followable), &outlook)
                 }
-            }
-            if acceptable || self.config.adoption == Adoption::Always {
-                self.pieces = plan.pieces.clone();
-                self.path = path;
-                self.s_tip = s_tip;
-                self.stale = false;
-                self.set_mode(Mode::Deploying, None);
-                // Move onto the new path over BLEND seconds instead of in one step.
-                if jump > 0.0 && !self.commanded.is_empty() {
-                    self.blend = Some((self.commanded.clone(), BLEND));
-                }
-                adopted = true;
-                self.retreat_was_safe = true;
+                Adoption::Always => None,
+            };
+            if rejection.is_none() {
+                self.adopt(&plan, path, s_tip, jump);
             }
         }
-        self.rejection = match (adopted, plan.status) {
-            (true, _) => None,
-            (false, PlanStatus::Infeasible) => Some(Rejection::Infeasible),
-            (false, _) if clear < need => Some(Rejection::TooClose),
-            (false, _) if foreseen => Some(Rejection::Foreseen),
-            (false, _) => Some(Rejection::Jump),
-        };
+        let adopted = rejection.is_none();
+        self.rejection = rejection;
         if !adopted {
             self.stale = true;
         }
@@ -511,6 +476,142 @@ impl Controller {
             extra_margin: self.extra_margin,
             rejection: self.rejection,
         }
+    }
+
+    /// Plan, and place the body on the plan; ask again with a raised margin
+    /// while the body on it is too close or cannot follow it.
+    fn plan_and_place(&mut self, problem: &PlanningProblem) -> Placed {
+        let need = self.config.safety_distance + self.config.hold_buffer;
+        self.extra_margin = (self.extra_margin - MARGIN_RELAX).max(0.0);
+        let mut attempt = 0;
+        let mut planner_us = 0.0;
+        loop {
+            let planning = Instant::now();
+            let mut plan = self.planner.plan(problem, self.extra_margin);
+            if plan.status == PlanStatus::Infeasible && self.extra_margin > 0.0 {
+                // The raise itself may be what cannot be met: fall back to the planner's own margin.
+                self.extra_margin = 0.0;
+                plan = self.planner.plan(problem, 0.0);
+            }
+            planner_us += planning.elapsed().as_secs_f64() * 1e6;
+            if plan.status == PlanStatus::Infeasible {
+                return Placed {
+                    plan,
+                    body: None,
+                    clear: f64::NEG_INFINITY,
+                    followable: false,
+                    planner_us,
+                };
+            }
+            let path = ArcLengthPath::from_pieces(&plan.pieces);
+            let s_tip = self.tip_on(&path);
+            let candidate = self.mapping.targets(&path, s_tip);
+            let clear = body_clearance(
+                &candidate.realized,
+                shapes(&problem.obstacles),
+                self.link_radius,
+            );
+            let followable = match self.config.adoption {
+                Adoption::Checked => clear >= need && self.mapping.followable(&path).is_ok(),
+                Adoption::Always => true,
+            };
+            if (clear >= need && followable)
+                || attempt == MARGIN_RETRIES
+                || self.config.adoption == Adoption::Always
+            {
+                return Placed {
+                    plan,
+                    body: Some((candidate, path, s_tip)),
+                    clear,
+                    followable,
+                    planner_us,
+                };
+            }
+            attempt += 1;
+            // Too close: raise by the shortfall. Too sharp for the joints: a
+            // larger margin widens the turns around the obstacles.
+            self.extra_margin += if clear < need {
+                need - clear + 0.002
+            } else {
+                FOLLOW_RAISE
+            };
+        }
+    }
+
+    /// Plan ahead (checked adoption only) and carry a committed retreat on.
+    fn update_outlook(&mut self, problem: &PlanningProblem) -> Outlook {
+        let outlook = match self.config.adoption {
+            Adoption::Checked => self.look_ahead(problem),
+            Adoption::Always => Outlook::default(),
+        };
+        self.ahead = outlook.switch;
+        if self.ahead.is_none() || self.s_tip <= self.ahead.map_or(0.0, |a| a.tip_at_most) {
+            self.committed = false;
+        }
+        if self.committed
+            && let Some(a) = &mut self.ahead
+        {
+            // A retreat begun for this switch goes on until the tip is behind it.
+            a.urgent = true;
+        }
+        self.keep_the_way_out_open();
+        outlook
+    }
+
+    /// Why the body placed on `path` (tip at `s_tip`) may not take it, in
+    /// the order the checks run; `None` when it may.
+    fn verdict(
+        &mut self,
+        path: &ArcLengthPath,
+        s_tip: f64,
+        (jump, clear, followable): (f64, f64, bool),
+        outlook: &Outlook,
+    ) -> Option<Rejection> {
+        let need = self.config.safety_distance + self.config.hold_buffer;
+        if clear < need {
+            return Some(Rejection::TooClose);
+        }
+        if jump > self.config.jump_limit {
+            return Some(Rejection::Jump);
+        }
+        if !followable {
+            // A joint would have to bend beyond its limit somewhere along it:
+            // the body would leave the path there (clamped), so it is refused.
+            return Some(Rejection::Unfollowable);
+        }
+        if self
+            .ahead
+            .is_some_and(|a| a.urgent && s_tip > a.tip_at_most)
+        {
+            // The plan ahead switches sides through the body: get out of the way first.
+            return Some(Rejection::Foreseen);
+        }
+        if !outlook.replanning_keeps_clear
+            && !self.way_out_stays_open(path, s_tip, self.config.deploy_speed)
+        {
+            // Neither replanning as now nor retreating after a period of
+            // deploying on it keeps the distance in the forecast.
+            if let Some(a) = &mut self.ahead {
+                a.urgent = true;
+                self.committed = true;
+            }
+            return Some(Rejection::Foreseen);
+        }
+        None
+    }
+
+    /// Take the plan: the body moves onto it over [`BLEND`] and deploys.
+    fn adopt(&mut self, plan: &Plan, path: ArcLengthPath, s_tip: f64, jump: f64) {
+        self.pieces = plan.pieces.clone();
+        self.path = path;
+        self.s_tip = s_tip;
+        self.stale = false;
+        self.set_mode(Mode::Deploying, None);
+        // Move onto the new path over BLEND seconds instead of in one step.
+        if jump > 0.0 && !self.commanded.is_empty() {
+            self.blend = Some((self.commanded.clone(), BLEND));
+        }
+        self.retreat_was_safe = true;
     }
 
     /// Where the tip goes on a new path: the end when it rests at the end now, else the same arc length.

@@ -9,7 +9,7 @@
 use std::time::Instant;
 
 use super::controller::{
-    Adoption, Controller, ControllerConfig, Interval, Mode, ReplanReport, Unavoidable,
+    Adoption, Controller, ControllerConfig, Interval, Mode, Rejection, ReplanReport, Unavoidable,
 };
 use super::forecast::{Forecast, Prediction};
 use super::measure::{Measurement, measure};
@@ -216,6 +216,8 @@ pub struct RunSummary {
     pub infeasible_ticks: usize,
     /// Feasible plans that were not adopted (they would have made the body jump or touch).
     pub rejected_ticks: usize,
+    /// The rejected ticks by why, in [`Rejection::ALL`]'s order.
+    pub rejected_by: Vec<(Rejection, usize)>,
     pub plan_time_us: Stats,
     /// Largest |target - actual| over revolute joints (rad), and its RMS over the run.
     pub joint_error_max: f64,
@@ -608,6 +610,7 @@ impl<'a> SummaryBuilder<'a> {
             retreats: 0,
             infeasible_ticks: 0,
             rejected_ticks: 0,
+            rejected_by: Rejection::ALL.iter().map(|&r| (r, 0)).collect(),
             plan_time_us: Stats::default(),
             joint_error_max: 0.0,
             joint_error_rms: 0.0,
@@ -654,6 +657,11 @@ impl<'a> SummaryBuilder<'a> {
             s.infeasible_ticks += 1;
         } else if !r.adopted {
             s.rejected_ticks += 1;
+            if let Some(why) = r.rejection
+                && let Some(count) = s.rejected_by.iter_mut().find(|(w, _)| *w == why)
+            {
+                count.1 += 1;
+            }
         }
     }
 
