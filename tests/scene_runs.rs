@@ -8,6 +8,17 @@ use gtvp::scene::Setup;
 use gtvp::sim::controller::Mode;
 use gtvp::sim::run::{RunOptions, RunSummary, run};
 
+/// The simulated body kept the safety distance at every step.
+fn assert_keeps_safety(s: &RunSummary) {
+    assert!(
+        s.min_clearance.value >= s.safety_distance,
+        "{}: clearance {} at t = {}",
+        s.scene,
+        s.min_clearance.value,
+        s.min_clearance.t
+    );
+}
+
 fn run_scene(name: &str) -> RunSummary {
     let setup = Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"));
     run(&setup, &RunOptions::default(), &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -74,12 +85,7 @@ fn single_obstacle_scenes_keep_the_safety_distance() {
 fn crossing_obstacle_makes_the_body_retreat_without_contact() {
     let s = run_scene("crossing");
     assert_eq!(s.contact_steps, 0);
-    assert!(
-        s.min_clearance.value >= s.safety_distance,
-        "clearance {} at t = {}",
-        s.min_clearance.value,
-        s.min_clearance.t
-    );
+    assert_keeps_safety(&s);
     assert!(s.retreats >= 1, "no retreat: {:?}", s.intervals);
     // The retreat starts when the disc switches the path to its other side, near the line crossing at 41.7 s.
     let retreat = s
@@ -141,12 +147,7 @@ fn obstacle_parked_on_x_end_is_refused_handled_safely_and_fails_check() {
 #[test]
 fn fast_crossing_retreats_early_and_keeps_the_safety_distance() {
     let s = run_scene("fast_crossing");
-    assert!(
-        s.min_clearance.value >= s.safety_distance,
-        "clearance {} at t = {}",
-        s.min_clearance.value,
-        s.min_clearance.t
-    );
+    assert_keeps_safety(&s);
     assert_eq!(s.contact_steps, 0);
     assert_eq!(s.infeasible_ticks, 0);
     assert!(s.diverged_at.is_none());
@@ -172,12 +173,7 @@ fn five_obstacles_200_plans_throughout_and_keeps_the_safety_distance() {
     assert_eq!(s.infeasible_ticks, 0);
     assert_eq!(s.contact_steps, 0);
     assert!(s.diverged_at.is_none());
-    assert!(
-        s.min_clearance.value >= s.safety_distance,
-        "clearance {} at t = {}",
-        s.min_clearance.value,
-        s.min_clearance.t
-    );
+    assert_keeps_safety(&s);
     assert_eq!(s.below_safety_steps, 0);
     assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
 }
@@ -194,12 +190,7 @@ fn kinked_circles_refuses_paths_the_joints_cannot_follow() {
     assert_eq!(s.clamped_steps, 0);
     assert!(s.largest_deflection <= std::f64::consts::FRAC_PI_2 + 1e-9);
     assert_eq!(s.contact_steps, 0);
-    assert!(
-        s.min_clearance.value >= s.safety_distance,
-        "clearance {} at t = {}",
-        s.min_clearance.value,
-        s.min_clearance.t
-    );
+    assert_keeps_safety(&s);
     let unfollowable = s
         .rejected_by
         .iter()
@@ -216,12 +207,7 @@ fn kinked_circles_refuses_paths_the_joints_cannot_follow() {
 fn star_crossing_late_leaves_before_the_switch() {
     let s = run_scene("star_crossing_late");
     assert_eq!(s.contact_steps, 0);
-    assert!(
-        s.min_clearance.value >= s.safety_distance,
-        "clearance {} at t = {}",
-        s.min_clearance.value,
-        s.min_clearance.t
-    );
+    assert_keeps_safety(&s);
     assert_eq!(s.below_safety_steps, 0);
     assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
     assert!(s.deployed_at.is_some());

@@ -102,22 +102,9 @@ impl ArcLengthPath {
         loop {
             let lo = (self.s[i], self.points[i]);
             if (lo.1 - from).norm() >= chord {
-                // The distance to `from` crosses `chord` on [lo, hi]: solve |a + (b - a) f - from| = chord.
-                let (a, b) = (lo.1, hi.1);
-                let d = a - b;
-                let e = b - from;
-                let (qa, qb, qc) = (
-                    d.norm_squared(),
-                    2.0 * d.dot(&e),
-                    e.norm_squared() - chord * chord,
-                );
-                let f = if qa > 0.0 {
-                    ((-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa)).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let p = b + d * f;
-                return Some((hi.0 + (lo.0 - hi.0) * f, p));
+                // The distance to `from` crosses `chord` on [hi, lo].
+                let f = chord_crossing(hi.1, lo.1, from, chord);
+                return Some((hi.0 + (lo.0 - hi.0) * f, hi.1 + (lo.1 - hi.1) * f));
             }
             if i == 0 {
                 return None;
@@ -142,21 +129,9 @@ impl ArcLengthPath {
         loop {
             let hi = (self.s[i + 1], self.points[i + 1]);
             if (hi.1 - from).norm() >= chord {
-                // |a + (b - a) f - from| = chord has its root on [lo, hi].
-                let (a, b) = (lo.1, hi.1);
-                let d = b - a;
-                let e = a - from;
-                let (qa, qb, qc) = (
-                    d.norm_squared(),
-                    2.0 * d.dot(&e),
-                    e.norm_squared() - chord * chord,
-                );
-                let f = if qa > 0.0 {
-                    ((-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa)).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                return Some((lo.0 + (hi.0 - lo.0) * f, a + d * f));
+                // The distance to `from` crosses `chord` on [lo, hi].
+                let f = chord_crossing(lo.1, hi.1, from, chord);
+                return Some((lo.0 + (hi.0 - lo.0) * f, lo.1 + (hi.1 - lo.1) * f));
             }
             if i + 2 >= n {
                 return None;
@@ -164,6 +139,24 @@ impl ArcLengthPath {
             lo = hi;
             i += 1;
         }
+    }
+}
+
+/// Where on the segment from `a` (inside the circle of radius `chord` about
+/// `from`) to `b` (outside it) the segment leaves the circle, as the
+/// fraction f of |a + (b - a) f - from| = chord.
+fn chord_crossing(a: Vec2, b: Vec2, from: Vec2, chord: f64) -> f64 {
+    let d = b - a;
+    let e = a - from;
+    let (qa, qb, qc) = (
+        d.norm_squared(),
+        2.0 * d.dot(&e),
+        e.norm_squared() - chord * chord,
+    );
+    if qa > 0.0 {
+        ((-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa)).clamp(0.0, 1.0)
+    } else {
+        0.0
     }
 }
 
