@@ -2,7 +2,7 @@
 //! bounded repair, the search over sides, the guided fallback and the state
 //! carried between ticks.
 //!
-//! [`GtvpPlanner::plan_with_extra_margin`] reads as the list of stages:
+//! `GtvpPlanner::plan_stages` reads as the list of stages:
 //! 1. the problem's own faults (`validity::problem_fault`): refuse at once;
 //! 2. Step 3 (Mid) for every obstacle;
 //! 3. Steps 4-7 on every blocking obstacle alone, with the remembered sides

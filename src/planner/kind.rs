@@ -1,6 +1,6 @@
 //! The one list of planners the workbench ships, with their names on the
 //! command line and in reports. Nothing here knows how a planner is built
-//! ([`build`](super::build) does), so every planner can name itself from
+//! (`planner::build` does), so every planner can name itself from
 //! this list.
 
 use crate::named::Named;

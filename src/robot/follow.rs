@@ -296,7 +296,7 @@ impl FollowTheLeader {
     /// angle between the chord back to the previous node (on the path or on
     /// the feed ray) and the chord ahead to the next. So every node position
     /// from the feed ray up to a link before the end is tried, every
-    /// [`FOLLOW_STEP`], for each distinct pair of link lengths meeting at a
+    /// 4 mm (`FOLLOW_STEP`), for each distinct pair of link lengths meeting at a
     /// joint, against the tightest limit of the joints where that pair meets.
     pub fn followable(&self, path: &ArcLengthPath) -> Result<(), Unfollowable> {
         if path.is_empty() {

@@ -16,14 +16,19 @@
 //! Every command keeps a way out open (a backup manoeuvre, checked on the
 //! predicted obstacles): deploying on a new plan for one replan period, or
 //! holding for one, and then retreating at full speed must keep the safety
-//! distance (plus [`PREDICT_BUFFER`]) over the whole retreat. A command that
+//! distance (plus `PREDICT_BUFFER`) over the whole retreat. A command that
 //! fails it is not taken: the body holds, or retreats while the retreat is
 //! still safe, instead of waiting until the side flips with an obstacle
 //! already on its way back. Near the end of the run, plans ahead that reach
 //! the end and keep the body clear are a way out too (nothing needs a
 //! retreat after the run). When a side switch through the body is foreseen
 //! and the way out closes, the retreat is committed: no plan is adopted
-//! until the tip is behind the switch. That is
+//! until the tip is behind the switch.
+//!
+//! The tip moves no faster than the joints can follow: where a step would
+//! ask a joint (or the feed) more than `SPEED_SHARE` of its URDF velocity
+//! limit, it is shortened (to no less than `SLOWEST_SHARE`), in the run and
+//! in every forecast alike. That is
 //! [`Adoption::Checked`], the default; [`Adoption::Always`] takes every
 //! feasible plan, as the paper's manipulator does, to show what a planner's
 //! paths do to the body.
@@ -43,6 +48,12 @@ const MARGIN_RETRIES: usize = 3;
 const BLEND: f64 = 0.1;
 /// Distance over which the tip decelerates before x_end (m).
 const ARRIVAL: f64 = 0.1;
+/// The share of a joint's URDF velocity limit its target may move at: the
+/// rest is left for tracking (the motors also correct errors).
+const SPEED_SHARE: f64 = 0.8;
+/// The tip's moves are never slowed below this share by the joints' limits
+/// (a bound on how long a retreat can take).
+const SLOWEST_SHARE: f64 = 0.25;
 /// The margin raise (m) per retry when the body cannot follow the plan.
 const FOLLOW_RAISE: f64 = 0.02;
 /// Per replan, a remembered extra margin shrinks by this much (m).
@@ -257,6 +268,10 @@ pub struct Controller {
     ahead: Option<Ahead>,
     /// The time of the latest advance (s).
     now: f64,
+    /// URDF velocity limits, feed first (m/s, then rad/s).
+    speed_limits: Vec<f64>,
+    /// A plan was adopted since the last advance.
+    path_changed: bool,
     /// A retreat for the side switch ahead is under way: no plan is adopted
     /// until the tip is behind the switch or the switch is no longer foreseen.
     committed: bool,
@@ -384,6 +399,11 @@ impl Controller {
             ahead: None,
             now: 0.0,
             committed: false,
+            path_changed: false,
+            speed_limits: std::iter::once(robot.feed.velocity)
+                .chain(robot.joints.iter().map(|j| j.velocity))
+                .map(|v| if v > 0.0 { v } else { f64::INFINITY })
+                .collect(),
         }
     }
 
@@ -607,6 +627,7 @@ impl Controller {
         self.s_tip = s_tip;
         self.stale = false;
         self.set_mode(Mode::Deploying, None);
+        self.path_changed = true;
         // Move onto the new path over BLEND seconds instead of in one step.
         if jump > 0.0 && !self.commanded.is_empty() {
             self.blend = Some((self.commanded.clone(), BLEND));
@@ -667,6 +688,7 @@ impl Controller {
                 last.end = Some(t);
             }
         }
+        let s_before = self.s_tip;
         match self.mode {
             Mode::Deploying => {
                 // Slow down over the last ARRIVAL metres so the tip arrives without overshoot or lag.
@@ -686,7 +708,17 @@ impl Controller {
             Mode::Holding => {}
             Mode::Retreating => self.s_tip = (self.s_tip - self.config.retreat_speed * dt).max(0.0),
         }
-        let targets = self.mapping.targets(&self.path, self.s_tip);
+        // On a path just adopted the speeds count from where the tip was on
+        // it (the blend covers the move from the old path).
+        let on_new_path;
+        let from = if std::mem::take(&mut self.path_changed) {
+            on_new_path = self.mapping.targets(&self.path, s_before);
+            &on_new_path
+        } else {
+            &self.targets
+        };
+        let (s_tip, targets) = self.governed(&self.path, from, s_before, self.s_tip, dt);
+        self.s_tip = s_tip;
         let mut q = Vec::with_capacity(targets.joints.len() + 1);
         q.push(targets.feed);
         q.extend_from_slice(&targets.joints);
@@ -989,9 +1021,10 @@ impl Controller {
     ) -> (f64, Option<usize>) {
         let retreat = self.config.retreat_speed;
         let s_first = (s0 + speed * first).clamp(0.0, path.length());
-        // The body retracts at most its own length (work stays bounded on any path).
-        let horizon =
-            (first + s_first.min(self.body_length) / retreat + HORIZON_EXTRA).min(MAX_HORIZON);
+        // The body retracts at most its own length (work stays bounded on any
+        // path); where the joints' speed limits slow it, up to twice as long.
+        let nominal = first + s_first.min(self.body_length) / retreat + HORIZON_EXTRA;
+        let horizon = (2.0 * nominal).min(MAX_HORIZON);
         let reach = s0.max(s_first);
         let relevant = self.relevant_obstacles(path, reach, horizon, floor);
         if relevant.is_empty() {
@@ -999,26 +1032,24 @@ impl Controller {
         }
         let steps = (horizon / PREDICT_STEP).ceil() as usize;
         let mut worst = (f64::INFINITY, None);
-        let mut nodes: Vec<Vec2> = Vec::new();
-        let mut placed_at = f64::NAN;
+        let mut s = s0.clamp(0.0, path.length());
+        let mut body = self.mapping.targets(path, s);
+        let mut retracted_at = None;
         for k in 0..=steps {
             let tau = k as f64 * PREDICT_STEP;
-            let s = if tau <= first {
-                s0 + speed * tau
-            } else {
-                s_first - retreat * (tau - first)
-            }
-            .clamp(0.0, path.length());
-            // A body at rest is placed once.
-            if s != placed_at {
-                nodes = self.mapping.targets(path, s).realized;
-                placed_at = s;
+            if k > 0 {
+                let v = if tau <= first { speed } else { -retreat };
+                let wanted = (s + v * PREDICT_STEP).clamp(0.0, path.length());
+                // A body at rest is placed once.
+                if wanted != s {
+                    (s, body) = self.governed(path, &body, s, wanted, PREDICT_STEP);
+                }
             }
             for &i in &relevant {
                 let Some(shape) = self.forecast.shape_at(i, tau) else {
                     continue;
                 };
-                let d = body_clearance(&nodes, [&shape], self.link_radius);
+                let d = body_clearance(&body.realized, [&shape], self.link_radius);
                 if d < worst.0 {
                     worst = (d, Some(i));
                 }
@@ -1026,8 +1057,53 @@ impl Controller {
             if worst.0 < floor {
                 break;
             }
+            if tau > first && s <= 0.0 {
+                // Retracted: a little longer, then the way out is done.
+                let at = *retracted_at.get_or_insert(tau);
+                if tau >= at + HORIZON_EXTRA {
+                    break;
+                }
+            }
         }
         worst
+    }
+
+    /// The tip's move from `s_from` towards `s_to` along `path` in `dt`,
+    /// shortened where a joint (or the feed) would have to go faster than
+    /// [`SPEED_SHARE`] of its URDF velocity limit, but to no less than
+    /// [`SLOWEST_SHARE`] of the move: the arc length reached and the body's
+    /// targets there. Where the path bends tightly, a tip at the retreat
+    /// speed asks some joints twice their limit (measured up to 20 rad/s
+    /// against 10, the feed 2.5 m/s against 1): tracking would lag and swing
+    /// the links.
+    fn governed(
+        &self,
+        path: &ArcLengthPath,
+        from: &BodyTargets,
+        s_from: f64,
+        s_to: f64,
+        dt: f64,
+    ) -> (f64, BodyTargets) {
+        let targets = self.mapping.targets(path, s_to);
+        if from.joints.len() != targets.joints.len() || dt <= 0.0 {
+            return (s_to, targets);
+        }
+        let rate = std::iter::once((targets.feed, from.feed))
+            .chain(
+                targets
+                    .joints
+                    .iter()
+                    .copied()
+                    .zip(from.joints.iter().copied()),
+            )
+            .zip(&self.speed_limits)
+            .map(|((a, b), limit)| (a - b).abs() / (dt * limit * SPEED_SHARE))
+            .fold(0.0, f64::max);
+        if rate <= 1.0 {
+            return (s_to, targets);
+        }
+        let s = s_from + (s_to - s_from) * (1.0 / rate).max(SLOWEST_SHARE);
+        (s, self.mapping.targets(path, s))
     }
 
     /// Obstacles that may come within `floor` of the body over `horizon`:

@@ -11,7 +11,7 @@
 //! obstacles, and for circling or oscillating ones within the third-order
 //! term over the horizon (the controller decides again every replan).
 //!
-//! [`Forecast::Laws`] reads the scene's motion laws instead: an oracle to
+//! `Prediction::Laws` reads the scene's motion laws instead: an oracle to
 //! compare against (`--predict laws`), not what a robot could do.
 
 use crate::geometry::{Pose2, Vec2, WorldShape};
