@@ -54,6 +54,10 @@ const SPEED_SHARE: f64 = 0.8;
 /// The tip's moves are never slowed below this share by the joints' limits
 /// (a bound on how long a retreat can take).
 const SLOWEST_SHARE: f64 = 0.25;
+/// Largest key-node move (m) onto a new plan taken as a deformation when
+/// retreating is no longer safe (blended at the pace of [`JUMP_LIMIT`] per
+/// [`BLEND`]).
+const DEFORM_LIMIT: f64 = 0.09;
 /// The margin raise (m) per retry when the body cannot follow the plan.
 const FOLLOW_RAISE: f64 = 0.02;
 /// Per replan, a remembered extra margin shrinks by this much (m).
@@ -249,8 +253,8 @@ pub struct Controller {
     targets: BodyTargets,
     extra_margin: f64,
     /// Joint targets (feed first) when the current path was adopted, and the
-    /// time left to blend from them to the new path's.
-    blend: Option<(Vec<f64>, f64)>,
+    /// time left to blend from them to the new path's, of the blend's whole time.
+    blend: Option<(Vec<f64>, f64, f64)>,
     /// The last commanded targets (feed first).
     commanded: Vec<f64>,
     /// Why the latest plan was not adopted.
@@ -471,7 +475,8 @@ impl Controller {
             jump = max_displacement(&candidate.realized, &self.targets.realized);
             rejection = match self.config.adoption {
                 Adoption::Checked => {
-                    self.verdict(&path, s_tip, (jump, clear, followable), &outlook)
+                    let around = (problem.obstacles.as_slice(), plan.margin);
+                    self.verdict(&path, s_tip, (jump, clear, followable), &outlook, around)
                 }
                 Adoption::Always => None,
             };
@@ -586,12 +591,15 @@ impl Controller {
         s_tip: f64,
         (jump, clear, followable): (f64, f64, bool),
         outlook: &Outlook,
+        (obstacles, margin): (&[Obstacle], f64),
     ) -> Option<Rejection> {
         let need = self.config.safety_distance + self.config.hold_buffer;
         if clear < need {
             return Some(Rejection::TooClose);
         }
-        if jump > self.config.jump_limit {
+        if jump > self.config.jump_limit
+            && !self.deforming_is_the_way_out(path, jump, (obstacles, margin))
+        {
             return Some(Rejection::Jump);
         }
         if !followable {
@@ -620,6 +628,33 @@ impl Controller {
         None
     }
 
+    /// A plan that moves the body more than the jump limit, up to
+    /// [`DEFORM_LIMIT`], with every obstacle near it staying on its side, is
+    /// a deformation rather than a switch. It is taken only when retreating
+    /// along the held path no longer keeps the safety distance in the
+    /// forecast: moving with the path is then the way out left.
+    fn deforming_is_the_way_out(
+        &self,
+        path: &ArcLengthPath,
+        jump: f64,
+        (obstacles, margin): (&[Obstacle], f64),
+    ) -> bool {
+        jump <= DEFORM_LIMIT
+            && self.s_tip > 0.0
+            && self
+                .tip_at_most(self.path.points(), path, obstacles, margin)
+                .is_infinite()
+            && self
+                .foresee(
+                    &self.path,
+                    self.s_tip,
+                    (0.0, 0.0),
+                    self.config.safety_distance,
+                )
+                .0
+                < self.config.safety_distance
+    }
+
     /// Take the plan: the body moves onto it over [`BLEND`] and deploys.
     fn adopt(&mut self, plan: &Plan, path: ArcLengthPath, s_tip: f64, jump: f64) {
         self.pieces = plan.pieces.clone();
@@ -628,9 +663,11 @@ impl Controller {
         self.stale = false;
         self.set_mode(Mode::Deploying, None);
         self.path_changed = true;
-        // Move onto the new path over BLEND seconds instead of in one step.
+        // Move onto the new path over BLEND seconds (longer for a larger
+        // move, at the same pace) instead of in one step.
         if jump > 0.0 && !self.commanded.is_empty() {
-            self.blend = Some((self.commanded.clone(), BLEND));
+            let time = BLEND * (jump / self.config.jump_limit).max(1.0);
+            self.blend = Some((self.commanded.clone(), time, time));
         }
         self.retreat_was_safe = true;
     }
@@ -722,10 +759,10 @@ impl Controller {
         let mut q = Vec::with_capacity(targets.joints.len() + 1);
         q.push(targets.feed);
         q.extend_from_slice(&targets.joints);
-        if let Some((from, left)) = &mut self.blend {
+        if let Some((from, left, total)) = &mut self.blend {
             *left -= dt;
             // Smoothstep from the old targets to the new: no velocity jump at either end.
-            let x = (1.0 - *left / BLEND).clamp(0.0, 1.0);
+            let x = (1.0 - *left / *total).clamp(0.0, 1.0);
             let w = x * x * (3.0 - 2.0 * x);
             for (a, b) in q.iter_mut().zip(from.iter()) {
                 *a = b + (*a - b) * w;
