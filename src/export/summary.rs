@@ -3,7 +3,6 @@
 use serde_json::{Value, json};
 
 use crate::scene::Scene;
-use crate::sim::controller::Rejection;
 use crate::sim::run::{Minimum, RunSummary};
 
 fn minimum(m: &Minimum, per_metre: f64) -> Value {
@@ -25,11 +24,9 @@ fn task_json(summary: &RunSummary) -> Value {
 
 pub fn summary_json(summary: &RunSummary, scene: &Scene) -> Value {
     let per_metre = scene.units.from_si();
-    // Infeasible ticks are counted on their own.
     let rejected: serde_json::Map<String, Value> = summary
         .rejected_by
         .iter()
-        .filter(|(w, _)| *w != Rejection::Infeasible)
         .map(|(w, n)| (w.name().to_string(), json!(n)))
         .collect();
     let mut value = json!({

@@ -252,9 +252,8 @@ pub struct Controller {
     intervals: Vec<Interval>,
     targets: BodyTargets,
     extra_margin: f64,
-    /// Joint targets (feed first) when the current path was adopted, and the
-    /// time left to blend from them to the new path's, of the blend's whole time.
-    blend: Option<(Vec<f64>, f64, f64)>,
+    /// The move from the targets held when the current path was adopted onto the new path's.
+    blend: Option<Blend>,
     /// The last commanded targets (feed first).
     commanded: Vec<f64>,
     /// Why the latest plan was not adopted.
@@ -279,6 +278,14 @@ pub struct Controller {
     /// A retreat for the side switch ahead is under way: no plan is adopted
     /// until the tip is behind the switch or the switch is no longer foreseen.
     committed: bool,
+}
+
+/// A smoothstep from the joint targets (feed first) commanded when a path
+/// was adopted to the new path's, over `total` seconds, `left` of them to go.
+struct Blend {
+    from: Vec<f64>,
+    left: f64,
+    total: f64,
 }
 
 /// A plan and the body placed on it.
@@ -584,7 +591,8 @@ impl Controller {
     }
 
     /// Why the body placed on `path` (tip at `s_tip`) may not take it, in
-    /// the order the checks run; `None` when it may.
+    /// the order the checks run; `None` when it may. A way out that closes
+    /// with a side switch foreseen commits the retreat (`committed`).
     fn verdict(
         &mut self,
         path: &ArcLengthPath,
@@ -666,8 +674,12 @@ impl Controller {
         // Move onto the new path over BLEND seconds (longer for a larger
         // move, at the same pace) instead of in one step.
         if jump > 0.0 && !self.commanded.is_empty() {
-            let time = BLEND * (jump / self.config.jump_limit).max(1.0);
-            self.blend = Some((self.commanded.clone(), time, time));
+            let total = BLEND * (jump / self.config.jump_limit).max(1.0);
+            self.blend = Some(Blend {
+                from: self.commanded.clone(),
+                left: total,
+                total,
+            });
         }
         self.retreat_was_safe = true;
     }
@@ -759,7 +771,7 @@ impl Controller {
         let mut q = Vec::with_capacity(targets.joints.len() + 1);
         q.push(targets.feed);
         q.extend_from_slice(&targets.joints);
-        if let Some((from, left, total)) = &mut self.blend {
+        if let Some(Blend { from, left, total }) = &mut self.blend {
             *left -= dt;
             // Smoothstep from the old targets to the new: no velocity jump at either end.
             let x = (1.0 - *left / *total).clamp(0.0, 1.0);
@@ -824,19 +836,19 @@ impl Controller {
         // retreat comes below the safety distance in the forecast and
         // holding stays farther, hold.
         let safety = self.config.safety_distance;
-        let path = std::mem::take(&mut self.path);
-        let retreat = self.foresee(&path, self.s_tip, (0.0, 0.0), safety + PREDICT_BUFFER);
+        let path = &self.path;
+        let retreat = self.foresee(path, self.s_tip, (0.0, 0.0), safety + PREDICT_BUFFER);
         let mode = if retreat.0 >= safety + PREDICT_BUFFER {
             Mode::Retreating
         } else {
-            let retreat = self.foresee(&path, self.s_tip, (0.0, 0.0), f64::NEG_INFINITY);
+            let retreat = self.foresee(path, self.s_tip, (0.0, 0.0), f64::NEG_INFINITY);
             // Holding only postpones the retreat: it wins only when the
             // retreat now would break the safety distance and waiting keeps more.
             let hold = if retreat.0 >= safety {
                 (f64::NEG_INFINITY, None)
             } else {
                 self.foresee(
-                    &path,
+                    path,
                     self.s_tip,
                     (0.0, self.config.replan_period),
                     f64::NEG_INFINITY,
@@ -851,7 +863,6 @@ impl Controller {
             mode
         };
         self.retreat_was_safe = retreat.0 >= safety + PREDICT_BUFFER;
-        self.path = path;
         mode
     }
 

@@ -216,7 +216,8 @@ pub struct RunSummary {
     pub infeasible_ticks: usize,
     /// Feasible plans that were not adopted (they would have made the body jump or touch).
     pub rejected_ticks: usize,
-    /// The rejected ticks by why, in [`Rejection::ALL`]'s order.
+    /// The rejected ticks by why, in [`Rejection::ALL`]'s order (all but
+    /// `Infeasible`, counted in `infeasible_ticks`).
     pub rejected_by: Vec<(Rejection, usize)>,
     pub plan_time_us: Stats,
     /// Largest |target - actual| over revolute joints (rad), and its RMS over the run.
@@ -610,7 +611,12 @@ impl<'a> SummaryBuilder<'a> {
             retreats: 0,
             infeasible_ticks: 0,
             rejected_ticks: 0,
-            rejected_by: Rejection::ALL.iter().map(|&r| (r, 0)).collect(),
+            // Infeasible ticks are counted on their own (`infeasible_ticks`).
+            rejected_by: Rejection::ALL
+                .iter()
+                .filter(|&&r| r != Rejection::Infeasible)
+                .map(|&r| (r, 0))
+                .collect(),
             plan_time_us: Stats::default(),
             joint_error_max: 0.0,
             joint_error_rms: 0.0,
