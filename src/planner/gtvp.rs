@@ -18,7 +18,9 @@
 //!    consistency, in steps of 10 mm), then the shortest;
 //! 5. if none certifies: the **guided fallback**. A sampling search (RRT,
 //!    every edge exact) finds a corridor with a little more than the margin,
-//!    shortcut; its waypoints become the control polygon of the same clamped
+//!    shortcut (the last guided corridor is kept while it stays free, so
+//!    consecutive guided plans go round the obstacles the same way); its
+//!    waypoints become the control polygon of the same clamped
 //!    B-spline, with the same start and end rays and the same certification,
 //!    dense near the corners so the curve stays within the slack of the
 //!    corridor. `Infeasible` only when that search fails within its budget.
@@ -216,6 +218,11 @@ pub struct GtvpPlanner {
     /// The guided fallback's corridor search and its seeded generator.
     corridor: BaselineParams,
     rng: StdRng,
+    /// The waypoints of the last guided plan's corridor, between its ray
+    /// points: reused while they stay free, so that consecutive guided
+    /// plans keep to one way round (a fresh random search each tick went
+    /// round the obstacles on either side at random).
+    route: Option<Vec<Vec2>>,
 }
 
 /// GTVP through the one planner interface: [`PathPlanner::plan`] runs every
@@ -253,6 +260,7 @@ impl GtvpPlanner {
             scratch: Vec::new(),
             corridor: BaselineParams::default(),
             rng: StdRng::seed_from_u64(GUIDED_SEED),
+            route: None,
         })
     }
 
@@ -265,6 +273,7 @@ impl GtvpPlanner {
         self.memory.clear();
         self.previous = None;
         self.rng = StdRng::seed_from_u64(GUIDED_SEED);
+        self.route = None;
     }
 
     fn plan_stages(&mut self, problem: &PlanningProblem, extra: f64, guided: bool) -> Plan {
@@ -288,7 +297,10 @@ impl GtvpPlanner {
         };
         let alone = units_alone(&stage.intervals);
         let shortfall = match self.construct_remembered(&stage, &alone) {
-            Ok(c) => return self.adopt(c, PlanMethod::Gtvp, &params),
+            Ok(c) => {
+                self.route = None;
+                return self.adopt(c, PlanMethod::Gtvp, &params);
+            }
             Err(s) => s,
         };
         if extra > 0.0 {
@@ -303,6 +315,7 @@ impl GtvpPlanner {
             );
         }
         if let Some(c) = self.search_sides(&stage, &shortfall) {
+            self.route = None;
             return self.adopt(c, PlanMethod::Gtvp, &params);
         }
         if !guided {
@@ -610,15 +623,31 @@ impl GtvpPlanner {
                 ..problem.clone()
             };
             let inner_checker = Checker::new(&inner, wide);
-            let waypoints = match corridor(&inner, &inner_checker, &self.corridor, &mut self.rng) {
-                Ok(w) => w,
-                Err(why) => {
-                    last = format!("the corridor search failed: {}", why.reason);
-                    continue;
-                }
+            let remembered = self.route.as_ref().map(|inside| {
+                let mut w = Vec::with_capacity(inside.len() + 2);
+                w.push(a);
+                w.extend_from_slice(inside);
+                w.push(b);
+                w
+            });
+            let remembered =
+                remembered.filter(|w| w.windows(2).all(|l| inner_checker.segment_free(l[0], l[1])));
+            let waypoints = match remembered {
+                Some(w) => w,
+                None => match corridor(&inner, &inner_checker, &self.corridor, &mut self.rng) {
+                    Ok(w) => w,
+                    Err(why) => {
+                        last = format!("the corridor search failed: {}", why.reason);
+                        continue;
+                    }
+                },
             };
             let mut route = Vec::with_capacity(waypoints.len() + 2);
             route.push(problem.start);
+            let interior = waypoints
+                .get(1..waypoints.len().saturating_sub(1))
+                .unwrap_or_default()
+                .to_vec();
             route.extend(waypoints);
             route.push(problem.end);
             for refinement in 0..GUIDED_REFINEMENTS {
@@ -636,6 +665,7 @@ impl GtvpPlanner {
                         .zip(&bounds)
                         .map(|(o, b)| bare_report(&o.name, &o.shape, b.lower))
                         .collect();
+                    self.route = Some(interior);
                     return Ok(Candidate {
                         status: PlanStatus::Certified,
                         pieces,
