@@ -194,6 +194,9 @@ struct StressArgs {
     /// Where failing scenes and results.json go.
     #[arg(long, default_value = "stress")]
     out: PathBuf,
+    /// Write every scene to OUT, not only the failing ones.
+    #[arg(long)]
+    write_all: bool,
     /// Robot URDF (default: robots/snake.urdf).
     #[arg(long)]
     robot: Option<PathBuf>,
@@ -387,6 +390,7 @@ fn stress(args: StressArgs) -> Result<ExitCode> {
         jobs: args.jobs,
         instants: args.instants,
         out: args.out,
+        write_all: args.write_all,
         robot: args.robot.unwrap_or_else(gtvp::stress::default_robot),
     };
     if !(options.duration.is_finite() && options.duration > 0.0 && options.duration <= 3600.0) {

@@ -60,11 +60,13 @@ fn every_planner_drives_the_scene_loop_and_the_checked_controller_keeps_the_body
             );
             assert_eq!(s.rejected_ticks, 0);
         } else {
-            // Random paths 0.1 s apart differ by far more than the 30 mm a key node may jump.
+            // Random paths 0.1 s apart differ by far more than the 30 mm a
+            // key node may jump: refused, or taken as checked deformations.
             assert!(
-                s.rejected_ticks > 10,
-                "{what}: {} rejected",
-                s.rejected_ticks
+                s.rejected_ticks + s.deformations > 10,
+                "{what}: {} rejected, {} deformations",
+                s.rejected_ticks,
+                s.deformations
             );
         }
     }

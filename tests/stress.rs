@@ -26,6 +26,7 @@ fn options(count: usize, duration: f64) -> StressOptions {
         jobs: 0,
         instants: 5,
         out: PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("stress"),
+        write_all: false,
         robot: default_robot(),
     }
 }

@@ -19,6 +19,8 @@ fn task_json(summary: &RunSummary) -> Value {
     json!({
         "below_safety_steps": summary.below_safety_steps,
         "tip_at_end_fraction": summary.tip_at_end_fraction,
+        "side_switches": summary.side_switches,
+        "deformations": summary.deformations,
     })
 }
 
@@ -144,14 +146,15 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
     line(
         "below safety / tip at x_end",
         format!(
-            "{} steps / {}",
+            "{} steps / {} ({} side switches)",
             summary.below_safety_steps,
             summary
                 .tip_at_end_fraction
                 .map_or("never reached".to_string(), |f| format!(
                     "{:.1} % of the feasible time after it first got there",
                     f * 100.0
-                ))
+                )),
+            summary.side_switches
         ),
     );
     line(
@@ -187,10 +190,11 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
     line(
         "infeasible / rejected ticks",
         format!(
-            "{} / {}{}",
+            "{} / {}{}; {} adopted as deformations",
             summary.infeasible_ticks,
             summary.rejected_ticks,
-            rejected_by(summary)
+            rejected_by(summary),
+            summary.deformations
         ),
     );
     let events: Vec<String> = summary

@@ -270,15 +270,7 @@ impl FollowTheLeader {
         let feed = (nodes[0] - self.start)
             .dot(&self.direction)
             .clamp(self.feed_limits.0, self.feed_limits.1);
-        let mut realized = Vec::with_capacity(n + 1);
-        let mut p = self.start + self.direction * feed;
-        let mut angle = self.direction.y.atan2(self.direction.x);
-        realized.push(p);
-        for (q, l) in joints.iter().zip(&self.lengths) {
-            angle += q;
-            p += Vec2::new(angle.cos(), angle.sin()) * *l;
-            realized.push(p);
-        }
+        let realized = self.realize(feed, &joints);
         BodyTargets {
             nodes,
             feed,
@@ -287,6 +279,21 @@ impl FollowTheLeader {
             clamped,
             realized,
         }
+    }
+
+    /// The key nodes for the feed position `feed` and the joint angles
+    /// `joints` (forward kinematics from the base).
+    pub fn realize(&self, feed: f64, joints: &[f64]) -> Vec<Vec2> {
+        let mut realized = Vec::with_capacity(joints.len() + 1);
+        let mut p = self.start + self.direction * feed;
+        let mut angle = self.direction.y.atan2(self.direction.x);
+        realized.push(p);
+        for (q, l) in joints.iter().zip(&self.lengths) {
+            angle += q;
+            p += Vec2::new(angle.cos(), angle.sin()) * *l;
+            realized.push(p);
+        }
+        realized
     }
 
     /// Whether the body can lie on `path` with its tip anywhere along it and

@@ -6,7 +6,11 @@
 //! [`FollowTheLeader::followable`]) and moving the
 //! body onto it does not make any key node jump by more than `jump_limit`;
 //! a jump means the path switched to the other side of an obstacle through the
-//! body (an obstacle crossing the start-end line does that). Otherwise the
+//! body (an obstacle crossing the start-end line does that). A larger move
+//! with every obstacle on its side is a deformation, taken when the blend
+//! onto it keeps the distance on the predicted obstacles (up to
+//! `DEFORM_LIMIT`, or `LAST_DEFORM_LIMIT` when the retreat would not).
+//! Otherwise the
 //! body keeps its held path: it holds still while the held body stays at
 //! least `safety_distance + hold_buffer` clear of every obstacle, and else
 //! retreats along its own path (feeding backwards, follow-the-leader in
@@ -22,8 +26,10 @@
 //! already on its way back. Near the end of the run, plans ahead that reach
 //! the end and keep the body clear are a way out too (nothing needs a
 //! retreat after the run). When a side switch through the body is foreseen
-//! and the way out closes, the retreat is committed: no plan is adopted
-//! until the tip is behind the switch.
+//! and the way out closes, or retracting behind it becomes urgent, the
+//! retreat is committed: no plan is adopted until the tip is behind the
+//! switch. Before that, the tip deploys only as far as it can get back from
+//! in time (`Ahead::deploy_cap`).
 //!
 //! The tip moves no faster than the joints can follow: where a step would
 //! ask a joint (or the feed) more than `SPEED_SHARE` of its URDF velocity
@@ -54,10 +60,16 @@ const SPEED_SHARE: f64 = 0.8;
 /// The tip's moves are never slowed below this share by the joints' limits
 /// (a bound on how long a retreat can take).
 const SLOWEST_SHARE: f64 = 0.25;
-/// Largest key-node move (m) onto a new plan taken as a deformation when
-/// retreating is no longer safe (blended at the pace of [`JUMP_LIMIT`] per
-/// [`BLEND`]).
+/// Largest key-node move (m) onto a new plan taken as a deformation
+/// (blended at the pace of [`JUMP_LIMIT`] per [`BLEND`]).
 const DEFORM_LIMIT: f64 = 0.09;
+/// Larger deformations, up to this (m), are taken only as the last way
+/// out: when retreating along the held path no longer keeps the safety
+/// distance in the forecast.
+const LAST_DEFORM_LIMIT: f64 = 0.25;
+/// Weights of the blend at which a deformation's intermediate bodies are
+/// checked against the predicted obstacles.
+const BLEND_CHECKS: [f64; 3] = [0.25, 0.5, 0.75];
 /// The margin raise (m) per retry when the body cannot follow the plan.
 const FOLLOW_RAISE: f64 = 0.02;
 /// Per replan, a remembered extra margin shrinks by this much (m).
@@ -66,9 +78,17 @@ const MARGIN_RELAX: f64 = 0.0005;
 const PREDICT_STEP: f64 = 0.04;
 /// The horizon goes on this long past full retraction (s).
 const HORIZON_EXTRA: f64 = 0.3;
-/// What a command must keep over the safety distance in the forecast (m):
-/// room for the motion between predicted instants and for tracking.
+/// What a command must keep over the safety distance in the forecast (m),
+/// besides the measured tracking lag: room for the motion between predicted
+/// instants.
 const PREDICT_BUFFER: f64 = 0.003;
+/// The tracking lag the forecast allows for (m): the largest recent distance
+/// of the simulated key nodes from the commanded targets, decaying by `LAG_DECAY` per
+/// step (half in about 0.6 s), at most `LAG_CAP`. The forecast places the body
+/// on its targets; on tight bends the links lag them by a few millimetres,
+/// and a fixed 3 mm buffer was measured short by up to 4 mm.
+const LAG_DECAY: f64 = 0.98;
+const LAG_CAP: f64 = 0.01;
 /// The forecast looks no further than this (s), however slow the retreat.
 const MAX_HORIZON: f64 = 10.0;
 /// Events for one obstacle closer together than this (s) are one event.
@@ -81,6 +101,9 @@ const LOOK_AHEAD: [f64; 10] = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]
 const LOOK_FURTHER: f64 = 4.0;
 /// Time to react (a replan, the blend, tracking) added to a retreat's (s).
 const REACTION: f64 = 0.4;
+/// Share of the retreat speed that a deploy cap counts on to get back
+/// before a foreseen switch (the governor may slow the retreat on bends).
+const CAP_RETREAT_SHARE: f64 = 0.5;
 
 /// What the body is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -278,6 +301,14 @@ pub struct Controller {
     /// A retreat for the side switch ahead is under way: no plan is adopted
     /// until the tip is behind the switch or the switch is no longer foreseen.
     committed: bool,
+    /// The latest feasible plan's path, and how many feasible plans passed
+    /// an obstacle on the other side than the one before them did.
+    last_plan: ArcLengthPath,
+    side_switches: usize,
+    /// Plans adopted as deformations (a key node moved more than the jump limit).
+    deformations: usize,
+    /// The tracking lag the forecast allows for (m; see [`LAG_DECAY`]).
+    lag: f64,
 }
 
 /// A smoothstep from the joint targets (feed first) commanded when a path
@@ -320,8 +351,23 @@ struct Ahead {
     /// The tip must be back at this arc length by then for the body to move
     /// onto the predicted plan without a jump (0: fully retracted).
     tip_at_most: f64,
+    /// When the predicted plan switches (s, the run's clock).
+    at: f64,
     /// Retracting to `tip_at_most` takes about as long as is left: retreat now.
     urgent: bool,
+}
+
+impl Ahead {
+    /// How far the tip may deploy now with this switch ahead: as far as a
+    /// retreat at [`CAP_RETREAT_SHARE`] of `retreat_speed` still brings it
+    /// back to `tip_at_most` by the switch, after the reaction time and one
+    /// replan period. A switch far ahead leaves the body free to deploy
+    /// (a prediction that far is often wrong, and gone a tick later); one
+    /// close by holds it where it is (never back: urgency does that).
+    fn deploy_cap(&self, now: f64, retreat_speed: f64, replan_period: f64) -> f64 {
+        let left = self.at - now - REACTION - replan_period;
+        self.tip_at_most + CAP_RETREAT_SHARE * retreat_speed * left.max(0.0)
+    }
 }
 
 impl Rejection {
@@ -411,6 +457,10 @@ impl Controller {
             now: 0.0,
             committed: false,
             path_changed: false,
+            last_plan: ArcLengthPath::default(),
+            side_switches: 0,
+            deformations: 0,
+            lag: 0.0,
             speed_limits: std::iter::once(robot.feed.velocity)
                 .chain(robot.joints.iter().map(|j| j.velocity))
                 .map(|v| if v > 0.0 { v } else { f64::INFINITY })
@@ -429,6 +479,40 @@ impl Controller {
 
     pub fn mode(&self) -> Mode {
         self.mode
+    }
+
+    /// Feasible plans that passed an obstacle near them on the other side
+    /// than the plan before did: each forces a body lying on the old path
+    /// to retract past that obstacle (follow-the-leader cannot cross it).
+    pub fn side_switches(&self) -> usize {
+        self.side_switches
+    }
+
+    /// Observe the simulated body's key nodes (link ends from the base's,
+    /// `ends`): how far they lag the commanded targets (the blended ones the
+    /// motors track). The forecast allows for the largest lag of late
+    /// (decaying) on top of [`PREDICT_BUFFER`].
+    pub fn observe_body(&mut self, ends: impl Iterator<Item = Vec2>) {
+        let Some((feed, joints)) = self.commanded.split_first() else {
+            return;
+        };
+        let commanded = self.mapping.realize(*feed, joints);
+        let lag = ends
+            .zip(commanded.iter().skip(1))
+            .map(|(p, q)| (p - q).norm())
+            .fold(0.0, f64::max);
+        self.lag = lag.min(LAG_CAP).max(self.lag * LAG_DECAY);
+    }
+
+    /// What a command must keep over the safety distance in the forecast (m).
+    fn buffer(&self) -> f64 {
+        PREDICT_BUFFER + self.lag
+    }
+
+    /// Plans adopted although a key node moved more than the jump limit
+    /// (deformations, blended onto).
+    pub fn deformations(&self) -> usize {
+        self.deformations
     }
 
     pub fn intervals(&self) -> &[Interval] {
@@ -479,6 +563,11 @@ impl Controller {
         let mut jump = 0.0;
         let mut rejection = Some(Rejection::Infeasible);
         if let Some((candidate, path, s_tip)) = body {
+            let near = plan.margin + self.link_lengths_max;
+            if switches_sides(&self.last_plan, &path, &problem.obstacles, near) {
+                self.side_switches += 1;
+            }
+            self.last_plan.clone_from(&path);
             jump = max_displacement(&candidate.realized, &self.targets.realized);
             rejection = match self.config.adoption {
                 Adoption::Checked => {
@@ -580,6 +669,12 @@ impl Controller {
         if self.ahead.is_none() || self.s_tip <= self.ahead.map_or(0.0, |a| a.tip_at_most) {
             self.committed = false;
         }
+        if self.ahead.is_some_and(|a| a.urgent) {
+            // Predictions of when the switch comes jitter from tick to tick:
+            // once a retreat for it is urgent, it goes on (deploying again
+            // in between would only bring the body back into its way).
+            self.committed = true;
+        }
         if self.committed
             && let Some(a) = &mut self.ahead
         {
@@ -606,7 +701,7 @@ impl Controller {
             return Some(Rejection::TooClose);
         }
         if jump > self.config.jump_limit
-            && !self.deforming_is_the_way_out(path, jump, (obstacles, margin))
+            && !self.deformation_keeps_clear(path, s_tip, jump, (obstacles, margin))
         {
             return Some(Rejection::Jump);
         }
@@ -638,29 +733,60 @@ impl Controller {
 
     /// A plan that moves the body more than the jump limit, up to
     /// [`DEFORM_LIMIT`], with every obstacle near it staying on its side, is
-    /// a deformation rather than a switch. It is taken only when retreating
-    /// along the held path no longer keeps the safety distance in the
-    /// forecast: moving with the path is then the way out left.
-    fn deforming_is_the_way_out(
+    /// a deformation rather than a switch: the body can blend onto it. It is
+    /// taken when the body keeps the safety distance (plus
+    /// [`PREDICT_BUFFER`]) all through the blend: the bodies part-way
+    /// ([`BLEND_CHECKS`]), as the blend interpolates the joint targets,
+    /// against the obstacles predicted for then. Refusing it would mean a
+    /// retreat along the held path, which the obstacles are leaving.
+    fn deformation_keeps_clear(
         &self,
         path: &ArcLengthPath,
+        s_tip: f64,
         jump: f64,
         (obstacles, margin): (&[Obstacle], f64),
     ) -> bool {
-        jump <= DEFORM_LIMIT
-            && self.s_tip > 0.0
-            && self
+        if jump > LAST_DEFORM_LIMIT
+            || self.s_tip <= 0.0
+            || self.commanded.is_empty()
+            || self
                 .tip_at_most(self.path.points(), path, obstacles, margin)
-                .is_infinite()
-            && self
-                .foresee(
-                    &self.path,
-                    self.s_tip,
-                    (0.0, 0.0),
-                    self.config.safety_distance,
-                )
-                .0
-                < self.config.safety_distance
+                .is_finite()
+        {
+            return false;
+        }
+        if jump > DEFORM_LIMIT && self.retreat_keeps_clear() {
+            return false;
+        }
+        let to = self.mapping.targets(path, s_tip);
+        let from = &self.commanded;
+        let total = BLEND * (jump / self.config.jump_limit).max(1.0);
+        let floor = self.config.safety_distance + self.buffer();
+        BLEND_CHECKS.iter().all(|&x| {
+            let w = x * x * (3.0 - 2.0 * x);
+            let mix = |a: f64, b: f64| a + (b - a) * w;
+            let feed = mix(from[0], to.feed);
+            let joints: Vec<f64> = from[1..]
+                .iter()
+                .zip(&to.joints)
+                .map(|(&a, &b)| mix(a, b))
+                .collect();
+            let body = self.mapping.realize(feed, &joints);
+            let tau = x * total;
+            (0..obstacles.len()).all(|i| {
+                let shape = self
+                    .forecast
+                    .shape_at(i, tau)
+                    .unwrap_or_else(|| obstacles[i].shape.clone());
+                body_clearance(&body, [&shape], self.link_radius) >= floor
+            })
+        })
+    }
+
+    /// Retreating along the held path from now keeps the safety distance in the forecast.
+    fn retreat_keeps_clear(&self) -> bool {
+        let safety = self.config.safety_distance;
+        self.foresee(&self.path, self.s_tip, (0.0, 0.0), safety).0 >= safety
     }
 
     /// Take the plan: the body moves onto it over [`BLEND`] and deploys.
@@ -673,6 +799,7 @@ impl Controller {
         self.path_changed = true;
         // Move onto the new path over BLEND seconds (longer for a larger
         // move, at the same pace) instead of in one step.
+        self.deformations += usize::from(jump > self.config.jump_limit);
         if jump > 0.0 && !self.commanded.is_empty() {
             let total = BLEND * (jump / self.config.jump_limit).max(1.0);
             self.blend = Some(Blend {
@@ -741,10 +868,13 @@ impl Controller {
         match self.mode {
             Mode::Deploying => {
                 // Slow down over the last ARRIVAL metres so the tip arrives without overshoot or lag.
-                // Not beyond where the plan ahead needs the tip back.
+                // Not beyond where the tip can still get back from before a switch ahead.
+                let (retreat, period) = (self.config.retreat_speed, self.config.replan_period);
                 let cap = self
                     .ahead
-                    .map_or(self.path.length(), |a| a.tip_at_most.max(self.s_tip))
+                    .map_or(self.path.length(), |a| {
+                        a.deploy_cap(t, retreat, period).max(self.s_tip)
+                    })
                     .min(self.path.length());
                 let remaining = (cap - self.s_tip).max(0.0);
                 let speed = self
@@ -837,8 +967,8 @@ impl Controller {
         // holding stays farther, hold.
         let safety = self.config.safety_distance;
         let path = &self.path;
-        let retreat = self.foresee(path, self.s_tip, (0.0, 0.0), safety + PREDICT_BUFFER);
-        let mode = if retreat.0 >= safety + PREDICT_BUFFER {
+        let retreat = self.foresee(path, self.s_tip, (0.0, 0.0), safety + self.buffer());
+        let mode = if retreat.0 >= safety + self.buffer() {
             Mode::Retreating
         } else {
             let retreat = self.foresee(path, self.s_tip, (0.0, 0.0), f64::NEG_INFINITY);
@@ -862,7 +992,7 @@ impl Controller {
             self.record_unavoidable(t, best, obstacles);
             mode
         };
-        self.retreat_was_safe = retreat.0 >= safety + PREDICT_BUFFER;
+        self.retreat_was_safe = retreat.0 >= safety + self.buffer();
         mode
     }
 
@@ -871,7 +1001,7 @@ impl Controller {
     /// distance (plus [`PREDICT_BUFFER`]) in the forecast: the command
     /// leaves the way out open.
     fn way_out_stays_open(&self, path: &ArcLengthPath, s0: f64, speed: f64) -> bool {
-        let floor = self.config.safety_distance + PREDICT_BUFFER;
+        let floor = self.config.safety_distance + self.buffer();
         self.foresee(path, s0, (speed, self.config.replan_period), floor)
             .0
             >= floor
@@ -921,7 +1051,7 @@ impl Controller {
         if horizon < LOOK_AHEAD[0] {
             return outlook;
         }
-        let floor = self.config.safety_distance + PREDICT_BUFFER;
+        let floor = self.config.safety_distance + self.buffer();
         let mut fork = self.planner.fork();
         let held = self.path.points();
         for &tau in LOOK_AHEAD.iter().filter(|&&tau| tau <= horizon) {
@@ -953,6 +1083,7 @@ impl Controller {
                 let needed = (self.s_tip - tip_at_most) / retreat + REACTION;
                 outlook.switch = Some(Ahead {
                     tip_at_most,
+                    at: self.now + tau,
                     urgent: needed >= tau,
                 });
                 outlook.replanning_keeps_clear = false;
@@ -1211,6 +1342,28 @@ fn max_displacement(a: &[Vec2], b: &[Vec2]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Whether `path` passes an obstacle on the other side than `previous`
+/// does, among the obstacles both pass within `near` (m) of, beside them
+/// (not off either end).
+fn switches_sides(
+    previous: &ArcLengthPath,
+    path: &ArcLengthPath,
+    obstacles: &[Obstacle],
+    near: f64,
+) -> bool {
+    let beside = |p: &ArcLengthPath, c: Vec2, r: f64| {
+        side_of(p.points(), c, f64::INFINITY)
+            .filter(|s| s.distance - r <= near && s.arc > 0.0 && s.arc < p.length())
+    };
+    obstacles.iter().any(|o| {
+        let (c, r) = o.shape.bounding_circle();
+        match (beside(previous, c, r), beside(path, c, r)) {
+            (Some(a), Some(b)) => a.sign != b.sign,
+            _ => false,
+        }
+    })
+}
+
 /// Where a point lies relative to a path (a polyline), up to arc length `reach`.
 #[derive(Debug, Clone, Copy)]
 struct SideOf {
@@ -1337,6 +1490,20 @@ mod tests {
         let (_, mut c) = deployed_for(3.0);
         c.rejection = Some(Rejection::Jump);
         assert_eq!(c.reactive_mode(&[]), Mode::Retreating);
+    }
+
+    #[test]
+    fn a_switch_far_ahead_leaves_room_to_deploy_and_one_close_by_none() {
+        let ahead = Ahead {
+            tip_at_most: 0.3,
+            at: 10.0,
+            urgent: false,
+        };
+        // 6 s ahead: back at half the 0.6 m/s retreat in 6 - 0.4 - 0.1 s.
+        let far = ahead.deploy_cap(4.0, 0.6, 0.1);
+        assert!((far - (0.3 + 0.5 * 0.6 * 5.5)).abs() < 1e-12, "{far}");
+        // Within the reaction time and a period: no further than tip_at_most.
+        assert_eq!(ahead.deploy_cap(9.6, 0.6, 0.1), 0.3);
     }
 
     #[test]

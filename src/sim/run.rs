@@ -236,6 +236,14 @@ pub struct RunSummary {
     /// first reached x_end with one, the fraction with the tip within
     /// [`AT_END`] of x_end (none until it got there).
     pub tip_at_end_fraction: Option<f64>,
+    /// Feasible plans that passed an obstacle near them on the other side
+    /// than the plan before: each forces a deployed body to retract past
+    /// it. With none and no infeasible tick, one plan class exists
+    /// throughout and the tip can stay at x_end.
+    pub side_switches: usize,
+    /// Plans adopted although a key node moved more than the jump limit:
+    /// deformations, blended onto (every obstacle on its side, the blend clear).
+    pub deformations: usize,
     /// Largest joint deflection the paths asked for (rad), and steps with clamped targets.
     pub largest_deflection: f64,
     pub clamped_steps: usize,
@@ -455,6 +463,8 @@ impl<'a> Run<'a> {
             self.summary.diverged_at(t);
             return Ok(Flow::Diverged);
         }
+        self.controller
+            .observe_body(m.link_axes.iter().map(|(_, end)| *end));
         clock.lap(&mut self.summary, Part::Measurement);
         self.summary.step(
             t,
@@ -630,6 +640,8 @@ impl<'a> SummaryBuilder<'a> {
             clamped_steps: 0,
             diverged_at: None,
             unavoidable: vec![],
+            side_switches: 0,
+            deformations: 0,
             timing: vec![],
             wall_seconds: 0.0,
             sim_seconds_per_wall_second: 0.0,
@@ -745,6 +757,8 @@ impl<'a> SummaryBuilder<'a> {
         let mut s = self.summary;
         s.intervals = controller.intervals().to_vec();
         s.unavoidable = controller.unavoidable().to_vec();
+        s.side_switches = controller.side_switches();
+        s.deformations = controller.deformations();
         let count = |mode| s.intervals.iter().filter(|i| i.mode == mode).count();
         s.holds = count(Mode::Holding);
         s.retreats = count(Mode::Retreating);

@@ -56,6 +56,8 @@ pub struct StressOptions {
     pub instants: usize,
     /// Where failing scenes are written.
     pub out: PathBuf,
+    /// Write every scene to `out`, not only the failing ones.
+    pub write_all: bool,
     pub robot: PathBuf,
 }
 
@@ -91,6 +93,16 @@ pub struct RunOutcome {
     /// Of the steps after the tip first reached x_end with a feasible plan,
     /// the fraction with the tip within [`AT_END`] of x_end.
     pub tip_at_end_fraction: Option<f64>,
+    /// Plans that passed an obstacle on the other side than the one before.
+    pub side_switches: usize,
+}
+
+impl RunOutcome {
+    /// A plan existed at every replan, passing every obstacle on the same
+    /// side throughout: the tip can stay at x_end once there.
+    pub fn one_class_throughout(&self) -> bool {
+        self.infeasible_ticks == 0 && self.side_switches == 0
+    }
 }
 
 /// One scene's outcome.
@@ -171,12 +183,18 @@ pub fn stress(
             })
             .collect()
     });
-    write_failures(&outcomes, &options.out)?;
+    write_scenes(&outcomes, options)?;
     Ok(outcomes)
 }
 
-fn write_failures(outcomes: &[SceneOutcome], out: &Path) -> Result<(), StressError> {
-    let failing: Vec<&SceneOutcome> = outcomes.iter().filter(|o| o.failed()).collect();
+/// Write the failing scenes (every scene with `write_all`) to `out`, each
+/// headed by why it failed.
+fn write_scenes(outcomes: &[SceneOutcome], options: &StressOptions) -> Result<(), StressError> {
+    let out = options.out.as_path();
+    let failing: Vec<&SceneOutcome> = outcomes
+        .iter()
+        .filter(|o| options.write_all || o.failed())
+        .collect();
     if failing.is_empty() {
         return Ok(());
     }
@@ -339,6 +357,7 @@ fn run_scene(setup: &Setup) -> Result<RunOutcome, RunError> {
         retreats: s.retreats,
         diverged_at: s.diverged_at,
         tip_at_end_fraction: s.tip_at_end_fraction,
+        side_switches: s.side_switches,
     })
 }
 
@@ -359,8 +378,12 @@ pub struct Totals {
     pub contact_scenes: usize,
     pub below_safety_scenes: usize,
     pub diverged_scenes: usize,
-    /// Median over scenes with a plan throughout of the tip-at-end fraction.
+    /// Median of the tip-at-end fraction (0 where the tip never got to
+    /// x_end) over the scenes with a plan throughout, and over those of them
+    /// with one plan class throughout (no side switch), with their count.
     pub tip_at_end_median: Option<f64>,
+    pub tip_at_end_one_class: Option<f64>,
+    pub one_class_scenes: usize,
     pub wall_seconds: f64,
 }
 
@@ -370,7 +393,7 @@ impl Totals {
             min_clearance: f64::INFINITY,
             ..Totals::default()
         };
-        let mut fractions = Vec::new();
+        let (mut fractions, mut one_class) = (Vec::new(), Vec::new());
         for o in outcomes {
             t.scenes += 1;
             t.failed += usize::from(o.failed());
@@ -388,15 +411,19 @@ impl Totals {
                 t.contact_scenes += usize::from(r.contact_steps > 0);
                 t.below_safety_scenes += usize::from(r.below_safety_steps > 0);
                 t.diverged_scenes += usize::from(r.diverged_at.is_some());
-                if r.infeasible_ticks == 0
-                    && let Some(f) = r.tip_at_end_fraction
-                {
+                let f = r.tip_at_end_fraction.unwrap_or(0.0);
+                if r.infeasible_ticks == 0 {
                     fractions.push(f);
+                }
+                if r.one_class_throughout() {
+                    one_class.push(f);
                 }
             }
         }
-        t.tip_at_end_median =
-            (!fractions.is_empty()).then(|| crate::stats::Stats::of(&fractions).median);
+        let median = |v: &[f64]| (!v.is_empty()).then(|| crate::stats::Stats::of(v).median);
+        t.tip_at_end_median = median(&fractions);
+        t.tip_at_end_one_class = median(&one_class);
+        t.one_class_scenes = one_class.len();
         t
     }
 
@@ -406,13 +433,17 @@ impl Totals {
     }
 }
 
+fn percent(f: Option<f64>) -> String {
+    f.map_or("-".to_string(), |f| format!("{:.1} %", f * 100.0))
+}
+
 /// The table printed at the end: one row per family, and the total.
 pub fn table(outcomes: &[SceneOutcome]) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| family | scenes | failed | instants | RRT* found | GTVP valid there | guided | GTVP only | silent | min clearance (mm) | contact scenes | below-safety scenes | diverged | tip at x_end (median) |"
+        "| family | scenes | failed | instants | RRT* found | GTVP valid there | guided | GTVP only | silent | min clearance (mm) | contact scenes | below-safety scenes | diverged | tip at x_end, median: one class (scenes) / plan throughout |"
     );
     let _ = writeln!(
         s,
@@ -424,7 +455,7 @@ pub fn table(outcomes: &[SceneOutcome]) -> String {
             .map_or("-".to_string(), |c| format!("{:.1} %", c * 100.0));
         let _ = writeln!(
             s,
-            "| {name} | {} | {} | {} | {} | {} ({pct}) | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {name} | {} | {} | {} | {} | {} ({pct}) | {} | {} | {} | {} | {} | {} | {} | {} ({}) / {} |",
             t.scenes,
             t.failed,
             t.instants,
@@ -441,8 +472,9 @@ pub fn table(outcomes: &[SceneOutcome]) -> String {
             t.contact_scenes,
             t.below_safety_scenes,
             t.diverged_scenes,
-            t.tip_at_end_median
-                .map_or("-".to_string(), |f| format!("{:.1} %", f * 100.0)),
+            percent(t.tip_at_end_one_class),
+            t.one_class_scenes,
+            percent(t.tip_at_end_median),
         );
     };
     for family in Family::ALL {
