@@ -213,3 +213,46 @@ fn star_crossing_late_leaves_before_the_switch() {
     assert!(s.deployed_at.is_some());
     assert_eq!(s.clamped_steps, 0);
 }
+
+/// Regression from `gtvp stress --seed 7` (stress_circles_7_60): a plan
+/// moved the body by 125 mm with every obstacle on its side; refused as a
+/// jump, the body retreated along its old path into an orbiting disc
+/// (0.1 mm at t = 57.78 s). The deformation, blended and checked part-way,
+/// is taken when the retreat no longer keeps the distance.
+#[test]
+fn orbit_jump_circles_deforms_when_the_retreat_would_touch() {
+    let s = run_scene("orbit_jump_circles");
+    assert_eq!(s.contact_steps, 0);
+    assert_keeps_safety(&s);
+    assert_eq!(s.below_safety_steps, 0);
+    assert_eq!(s.clamped_steps, 0);
+}
+
+/// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_64):
+/// the predicted switch time jumped between 0.5 s and 6 s ahead, the body
+/// alternated between retreating and deploying, and came within 13.8 mm
+/// (t = 27.27 s). An urgent retreat now goes on until the tip is behind
+/// the switch.
+#[test]
+fn jittery_switch_polygons_retreats_without_turning_back() {
+    let s = run_scene("jittery_switch_polygons");
+    assert_eq!(s.contact_steps, 0);
+    assert_keeps_safety(&s);
+    assert_eq!(s.below_safety_steps, 0);
+}
+
+/// Regression from `gtvp stress --seed 1` (stress_stars_1_12): during
+/// seconds of guided plans a fresh random corridor each tick went round the
+/// stars on either side at random: 69 side switches in 60 s, the body never
+/// got to x_end. The guided fallback keeps its corridor while it is free.
+#[test]
+fn guided_stars_keeps_its_corridor() {
+    let s = run_scene("guided_stars");
+    assert!(s.side_switches <= 15, "{} side switches", s.side_switches);
+    assert!(
+        s.tip_at_end_fraction.is_some(),
+        "the tip never got to x_end"
+    );
+    assert_eq!(s.contact_steps, 0);
+    assert_keeps_safety(&s);
+}
