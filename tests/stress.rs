@@ -54,10 +54,15 @@ fn a_seeded_stress_of_100_scenes_is_complete_and_certified() {
     assert!(t.reference_found < t.instants, "{t:?}");
     // The ratchet on the runs (seed 1, 30 s): 23 failing scenes of 100 (9
     // with contacts, 2 diverged) when the predictive controller landed; 2
-    // (no contact) once every command kept a full retreat open.
+    // (no contact) once every command kept a full retreat open; 1 (14.8 mm)
+    // with the deploy cap, the last-way-out deformation and the lag allowance.
     assert_eq!(t.contact_scenes, 0, "{t:?}");
-    assert!(t.below_safety_scenes <= 2, "{t:?}");
+    assert!(t.below_safety_scenes <= 1, "{t:?}");
     assert_eq!(t.diverged_scenes, 0, "{t:?}");
+    // The task where nothing forces a retreat (a plan throughout, no side
+    // switch; 14 scenes): the tip stays at x_end once there.
+    assert!(t.one_class_scenes >= 10, "{t:?}");
+    assert!(t.tip_at_end_one_class.is_some_and(|f| f >= 0.95), "{t:?}");
 }
 
 #[test]

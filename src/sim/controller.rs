@@ -7,9 +7,9 @@
 //! body onto it does not make any key node jump by more than `jump_limit`;
 //! a jump means the path switched to the other side of an obstacle through the
 //! body (an obstacle crossing the start-end line does that). A larger move
-//! with every obstacle on its side is a deformation, taken when the blend
-//! onto it keeps the distance on the predicted obstacles (up to
-//! `DEFORM_LIMIT`, or `LAST_DEFORM_LIMIT` when the retreat would not).
+//! with every obstacle on its side is a deformation, taken as the last way
+//! out (up to `DEFORM_LIMIT`): when the retreat would not keep the distance
+//! and the blend onto it does, on the predicted obstacles.
 //! Otherwise the
 //! body keeps its held path: it holds still while the held body stays at
 //! least `safety_distance + hold_buffer` clear of every obstacle, and else
@@ -60,13 +60,10 @@ const SPEED_SHARE: f64 = 0.8;
 /// The tip's moves are never slowed below this share by the joints' limits
 /// (a bound on how long a retreat can take).
 const SLOWEST_SHARE: f64 = 0.25;
-/// Largest key-node move (m) onto a new plan taken as a deformation
+/// Largest key-node move (m) onto a new plan taken as a deformation when
+/// retreating along the held path no longer keeps the safety distance
 /// (blended at the pace of [`JUMP_LIMIT`] per [`BLEND`]).
-const DEFORM_LIMIT: f64 = 0.09;
-/// Larger deformations, up to this (m), are taken only as the last way
-/// out: when retreating along the held path no longer keeps the safety
-/// distance in the forecast.
-const LAST_DEFORM_LIMIT: f64 = 0.25;
+const DEFORM_LIMIT: f64 = 0.25;
 /// Weights of the blend at which a deformation's intermediate bodies are
 /// checked against the predicted obstacles.
 const BLEND_CHECKS: [f64; 3] = [0.25, 0.5, 0.75];
@@ -285,8 +282,11 @@ pub struct Controller {
     forecast: Forecast,
     /// Set by a replan: the next advance decides the mode from the forecast.
     decide: bool,
-    /// The full retreat was predicted safe at the last decision.
+    /// The full retreat was predicted safe at the last decision, and when
+    /// that last held: a moment without a safe command after another one
+    /// with the same obstacle and none safe in between is the same approach.
     retreat_was_safe: bool,
+    safe_at: f64,
     unavoidable: Vec<Unavoidable>,
     link_lengths_max: f64,
     body_length: f64,
@@ -450,6 +450,7 @@ impl Controller {
             forecast,
             decide: false,
             retreat_was_safe: true,
+            safe_at: f64::NEG_INFINITY,
             unavoidable: Vec::new(),
             link_lengths_max: robot.max_link_length(),
             body_length: robot.body_length(),
@@ -701,7 +702,7 @@ impl Controller {
             return Some(Rejection::TooClose);
         }
         if jump > self.config.jump_limit
-            && !self.deformation_keeps_clear(path, s_tip, jump, (obstacles, margin))
+            && !self.deforming_is_the_way_out(path, s_tip, jump, (obstacles, margin))
         {
             return Some(Rejection::Jump);
         }
@@ -734,28 +735,29 @@ impl Controller {
     /// A plan that moves the body more than the jump limit, up to
     /// [`DEFORM_LIMIT`], with every obstacle near it staying on its side, is
     /// a deformation rather than a switch: the body can blend onto it. It is
-    /// taken when the body keeps the safety distance (plus
-    /// [`PREDICT_BUFFER`]) all through the blend: the bodies part-way
-    /// ([`BLEND_CHECKS`]), as the blend interpolates the joint targets,
-    /// against the obstacles predicted for then. Refusing it would mean a
-    /// retreat along the held path, which the obstacles are leaving.
-    fn deformation_keeps_clear(
+    /// taken only when retreating along the held path no longer keeps the
+    /// safety distance in the forecast (moving with the path is then the way
+    /// out left), and only when the body keeps the safety distance (plus the
+    /// buffer) all through the blend: the bodies part-way ([`BLEND_CHECKS`]),
+    /// as the blend interpolates the joint targets, against the obstacles
+    /// predicted for then. Taken whenever the blend was clear (up to 90 mm),
+    /// deformations reshaped bodies onto bends where a later retreat made
+    /// the links whip (7.6 and 5.2 mm in stress_tilted_2_127 and _187).
+    fn deforming_is_the_way_out(
         &self,
         path: &ArcLengthPath,
         s_tip: f64,
         jump: f64,
         (obstacles, margin): (&[Obstacle], f64),
     ) -> bool {
-        if jump > LAST_DEFORM_LIMIT
+        if jump > DEFORM_LIMIT
             || self.s_tip <= 0.0
             || self.commanded.is_empty()
             || self
                 .tip_at_most(self.path.points(), path, obstacles, margin)
                 .is_finite()
+            || self.retreat_keeps_clear()
         {
-            return false;
-        }
-        if jump > DEFORM_LIMIT && self.retreat_keeps_clear() {
             return false;
         }
         let to = self.mapping.targets(path, s_tip);
@@ -809,6 +811,7 @@ impl Controller {
             });
         }
         self.retreat_was_safe = true;
+        self.safe_at = self.now;
     }
 
     /// Where the tip goes on a new path: the end when it rests at the end now, else the same arc length.
@@ -960,6 +963,7 @@ impl Controller {
         };
         if wanted == Mode::Holding && self.way_out_stays_open(&self.path, self.s_tip, 0.0) {
             self.retreat_was_safe = true;
+            self.safe_at = t;
             return Mode::Holding;
         }
         // Never retreat a link through where an obstacle will be: when the
@@ -993,6 +997,9 @@ impl Controller {
             mode
         };
         self.retreat_was_safe = retreat.0 >= safety + self.buffer();
+        if self.retreat_was_safe {
+            self.safe_at = t;
+        }
         mode
     }
 
@@ -1150,19 +1157,24 @@ impl Controller {
         if predicted >= self.config.safety_distance {
             return;
         }
+        // One entry per approach: not again within EVENT_GAP, nor while no
+        // command has been safe since the entry (its verdict, taken when the
+        // approach was first observable, stands for the whole approach).
         if self
             .unavoidable
             .iter()
             .rev()
-            .take_while(|e| t - e.t < EVENT_GAP)
-            .any(|e| e.obstacle == o.name)
+            .any(|e| e.obstacle == o.name && (t - e.t < EVENT_GAP || e.t >= self.safe_at))
         {
             return;
         }
         let clearance = body_clearance(&self.targets.realized, [&o.shape], self.link_radius);
         let retract_speed = self.config.retreat_speed;
         let time_to_retract = self.s_tip / retract_speed;
-        let closing_speed = self.forecast.speed_bound(i, time_to_retract);
+        // The speed observed now: a bound that extrapolates the acceleration
+        // over the whole retreat reads a step in a motion law (a wall that
+        // starts moving) as metres per second.
+        let closing_speed = self.forecast.speed_bound(i, 0.0);
         let time_to_safety = if closing_speed > 0.0 {
             ((clearance - self.config.safety_distance) / closing_speed).max(0.0)
         } else {
