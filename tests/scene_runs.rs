@@ -268,5 +268,8 @@ fn sudden_wall_is_listed_once_as_unavoidable() {
     assert!(e.t > 23.19 && e.t < 24.0, "{e:?}");
     assert!(e.closing_speed > 0.040 && e.closing_speed < 0.070, "{e:?}");
     assert!(e.time_to_safety < e.time_to_retract, "{e:?}");
+    // Every step below the safety distance is during that approach.
+    assert!(s.below_safety_steps > 0);
+    assert_eq!(s.unavoidable_below_safety_steps, s.below_safety_steps);
     assert!(!s.check_failures().is_empty());
 }

@@ -58,6 +58,10 @@ fn a_seeded_stress_of_100_scenes_is_complete_and_certified() {
     // with the deploy cap, the last-way-out deformation and the lag allowance.
     assert_eq!(t.contact_scenes, 0, "{t:?}");
     assert!(t.below_safety_scenes <= 1, "{t:?}");
+    assert!(
+        t.avoidable_below_safety_scenes <= t.below_safety_scenes,
+        "{t:?}"
+    );
     assert_eq!(t.diverged_scenes, 0, "{t:?}");
     // The task where nothing forces a retreat (a plan throughout, no side
     // switch; 14 scenes): the tip stays at x_end once there.

@@ -18,6 +18,7 @@ fn minimum(m: &Minimum, per_metre: f64) -> Value {
 fn task_json(summary: &RunSummary) -> Value {
     json!({
         "below_safety_steps": summary.below_safety_steps,
+        "unavoidable_below_safety_steps": summary.unavoidable_below_safety_steps,
         "tip_at_end_fraction": summary.tip_at_end_fraction,
         "side_switches": summary.side_switches,
         "deformations": summary.deformations,
@@ -146,8 +147,9 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
     line(
         "below safety / tip at x_end",
         format!(
-            "{} steps / {} ({} side switches)",
+            "{} steps ({} during unavoidable approaches) / {} ({} side switches)",
             summary.below_safety_steps,
+            summary.unavoidable_below_safety_steps,
             summary
                 .tip_at_end_fraction
                 .map_or("never reached".to_string(), |f| format!(

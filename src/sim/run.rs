@@ -65,6 +65,9 @@ pub enum RunError {
 
 /// The tip is "at x_end" within this (m).
 pub const AT_END: f64 = 0.005;
+/// How long after retracting would have been done (s) an approach listed
+/// as unavoidable still excuses steps below the safety distance.
+pub const APPROACH_SLACK: f64 = 1.0;
 
 /// The parts of a physics step the time budget splits it into, in order.
 /// `planning`, `placing` and `look_ahead` happen on replan steps only.
@@ -232,6 +235,10 @@ pub struct RunSummary {
     pub tip_to_end_max: Option<f64>,
     /// Steps whose measured clearance was below the safety distance.
     pub below_safety_steps: usize,
+    /// Of those, the steps during an approach listed as unavoidable (the
+    /// closest obstacle's, from its entry until retracting would have been
+    /// done, plus [`APPROACH_SLACK`]).
+    pub unavoidable_below_safety_steps: usize,
     /// The task's share: of the steps with a feasible plan after the tip
     /// first reached x_end with one, the fraction with the tip within
     /// [`AT_END`] of x_end (none until it got there).
@@ -635,6 +642,7 @@ impl<'a> SummaryBuilder<'a> {
             deployed_at: None,
             tip_to_end_max: None,
             below_safety_steps: 0,
+            unavoidable_below_safety_steps: 0,
             tip_at_end_fraction: None,
             largest_deflection: 0.0,
             clamped_steps: 0,
@@ -726,7 +734,16 @@ impl<'a> SummaryBuilder<'a> {
             let d = (tip - scene.task.end).norm();
             s.tip_to_end_max = Some(s.tip_to_end_max.map_or(d, |x: f64| x.max(d)));
         }
-        s.below_safety_steps += usize::from(m.min_clearance < scene.task.safety_distance);
+        if m.min_clearance < scene.task.safety_distance {
+            s.below_safety_steps += 1;
+            let closest = m.closest.map(|(_, o)| scene.obstacles[o].name.as_str());
+            let excused = controller.unavoidable().iter().any(|e| {
+                e.unavoidable
+                    && Some(e.obstacle.as_str()) == closest
+                    && (e.t..=e.t + e.time_to_retract + APPROACH_SLACK).contains(&t)
+            });
+            s.unavoidable_below_safety_steps += usize::from(excused);
+        }
         let at_end = (tip - scene.task.end).norm() <= AT_END;
         if status != PlanStatus::Infeasible {
             if at_end && self.task_steps.is_none() {

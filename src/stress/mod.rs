@@ -86,6 +86,8 @@ pub struct RunOutcome {
     pub contact_steps: usize,
     /// Steps whose clearance was below the safety distance.
     pub below_safety_steps: usize,
+    /// Of those, the steps during an approach listed as unavoidable.
+    pub unavoidable_below_safety_steps: usize,
     pub infeasible_ticks: usize,
     pub rejected_ticks: usize,
     pub retreats: usize,
@@ -290,8 +292,9 @@ fn run_failures(r: &RunOutcome, scene: &Scene, failures: &mut Vec<String>) {
     }
     if r.below_safety_steps > 0 {
         failures.push(format!(
-            "{} steps below the safety distance {} (closest {} at t = {:.2} s)",
+            "{} steps below the safety distance {} ({} during approaches listed as unavoidable; closest {} at t = {:.2} s)",
             r.below_safety_steps,
+            r.unavoidable_below_safety_steps,
             scene.units.length(scene.task.safety_distance),
             scene.units.length(r.min_clearance),
             r.min_clearance_t
@@ -352,6 +355,7 @@ fn run_scene(setup: &Setup) -> Result<RunOutcome, RunError> {
         min_clearance_t: s.min_clearance.t,
         contact_steps: s.contact_steps,
         below_safety_steps: s.below_safety_steps,
+        unavoidable_below_safety_steps: s.unavoidable_below_safety_steps,
         infeasible_ticks: s.infeasible_ticks,
         rejected_ticks: s.rejected_ticks,
         retreats: s.retreats,
@@ -377,6 +381,10 @@ pub struct Totals {
     pub min_clearance: f64,
     pub contact_scenes: usize,
     pub below_safety_scenes: usize,
+    /// Scenes below the safety distance at some step outside an approach
+    /// listed as unavoidable, and scenes with such an approach.
+    pub avoidable_below_safety_scenes: usize,
+    pub unavoidable_scenes: usize,
     pub diverged_scenes: usize,
     /// Median of the tip-at-end fraction (0 where the tip never got to
     /// x_end) over the scenes with a plan throughout, and over those of them
@@ -410,6 +418,9 @@ impl Totals {
                 t.min_clearance = t.min_clearance.min(r.min_clearance);
                 t.contact_scenes += usize::from(r.contact_steps > 0);
                 t.below_safety_scenes += usize::from(r.below_safety_steps > 0);
+                t.avoidable_below_safety_scenes +=
+                    usize::from(r.below_safety_steps > r.unavoidable_below_safety_steps);
+                t.unavoidable_scenes += usize::from(r.unavoidable_below_safety_steps > 0);
                 t.diverged_scenes += usize::from(r.diverged_at.is_some());
                 let f = r.tip_at_end_fraction.unwrap_or(0.0);
                 if r.infeasible_ticks == 0 {
@@ -443,7 +454,7 @@ pub fn table(outcomes: &[SceneOutcome]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| family | scenes | failed | instants | RRT* found | GTVP valid there | guided | GTVP only | silent | min clearance (mm) | contact scenes | below-safety scenes | diverged | tip at x_end, median: one class (scenes) / plan throughout |"
+        "| family | scenes | failed | instants | RRT* found | GTVP valid there | guided | GTVP only | silent | min clearance (mm) | contact scenes | below-safety scenes (avoidable / unavoidable) | diverged | tip at x_end, median: one class (scenes) / plan throughout |"
     );
     let _ = writeln!(
         s,
@@ -455,7 +466,7 @@ pub fn table(outcomes: &[SceneOutcome]) -> String {
             .map_or("-".to_string(), |c| format!("{:.1} %", c * 100.0));
         let _ = writeln!(
             s,
-            "| {name} | {} | {} | {} | {} | {} ({pct}) | {} | {} | {} | {} | {} | {} | {} | {} ({}) / {} |",
+            "| {name} | {} | {} | {} | {} | {} ({pct}) | {} | {} | {} | {} | {} | {} ({} / {}) | {} | {} ({}) / {} |",
             t.scenes,
             t.failed,
             t.instants,
@@ -471,6 +482,8 @@ pub fn table(outcomes: &[SceneOutcome]) -> String {
             },
             t.contact_scenes,
             t.below_safety_scenes,
+            t.avoidable_below_safety_scenes,
+            t.unavoidable_scenes,
             t.diverged_scenes,
             percent(t.tip_at_end_one_class),
             t.one_class_scenes,
