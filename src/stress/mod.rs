@@ -294,8 +294,8 @@ fn run_failures(r: &RunOutcome, scene: &Scene, failures: &mut Vec<String>) {
         failures.push(format!(
             "{} steps below the safety distance {} ({} during approaches listed as unavoidable; closest {} at t = {:.2} s)",
             r.below_safety_steps,
-            r.unavoidable_below_safety_steps,
             scene.units.length(scene.task.safety_distance),
+            r.unavoidable_below_safety_steps,
             scene.units.length(r.min_clearance),
             r.min_clearance_t
         ));
