@@ -71,8 +71,11 @@ const BLEND_CHECKS: [f64; 3] = [0.25, 0.5, 0.75];
 const FOLLOW_RAISE: f64 = 0.02;
 /// Per replan, a remembered extra margin shrinks by this much (m).
 const MARGIN_RELAX: f64 = 0.0005;
-/// Step of the predicted timeline (s).
-const PREDICT_STEP: f64 = 0.04;
+/// Step of the predicted timeline (s). As a retreat draws the nodes over a
+/// bend one after another, a link's clearance dips for about 50 ms every
+/// link length, and 40 ms steps missed the bottom of one
+/// (stress_l_shapes_2_343: 14.9 mm with 40 ms steps, 16.0 mm with 20 ms).
+const PREDICT_STEP: f64 = 0.02;
 /// The horizon goes on this long past full retraction (s).
 const HORIZON_EXTRA: f64 = 0.3;
 /// What a command must keep over the safety distance in the forecast (m),
@@ -578,7 +581,11 @@ impl Controller {
                 Adoption::Always => None,
             };
             if rejection.is_none() {
-                self.adopt(&plan, path, s_tip, jump);
+                // Adopted on the strength of the plans ahead (near the end of
+                // the run), the retreat was not checked: a danger met later
+                // was foreseeable by retreating instead.
+                let retreat_checked = !outlook.replanning_keeps_clear;
+                self.adopt(&plan, path, s_tip, jump, retreat_checked);
             }
         }
         let adopted = rejection.is_none();
@@ -792,7 +799,14 @@ impl Controller {
     }
 
     /// Take the plan: the body moves onto it over [`BLEND`] and deploys.
-    fn adopt(&mut self, plan: &Plan, path: ArcLengthPath, s_tip: f64, jump: f64) {
+    fn adopt(
+        &mut self,
+        plan: &Plan,
+        path: ArcLengthPath,
+        s_tip: f64,
+        jump: f64,
+        retreat_checked: bool,
+    ) {
         self.pieces = plan.pieces.clone();
         self.path = path;
         self.s_tip = s_tip;
@@ -810,8 +824,10 @@ impl Controller {
                 total,
             });
         }
-        self.retreat_was_safe = true;
-        self.safe_at = self.now;
+        self.retreat_was_safe = retreat_checked;
+        if retreat_checked {
+            self.safe_at = self.now;
+        }
     }
 
     /// Where the tip goes on a new path: the end when it rests at the end now, else the same arc length.
