@@ -297,10 +297,7 @@ impl GtvpPlanner {
         };
         let alone = units_alone(&stage.intervals);
         let shortfall = match self.construct_remembered(&stage, &alone) {
-            Ok(c) => {
-                self.route = None;
-                return self.adopt(c, PlanMethod::Gtvp, &params);
-            }
+            Ok(c) => return self.adopt(c, PlanMethod::Gtvp, &params),
             Err(s) => s,
         };
         if extra > 0.0 {
@@ -315,7 +312,6 @@ impl GtvpPlanner {
             );
         }
         if let Some(c) = self.search_sides(&stage, &shortfall) {
-            self.route = None;
             return self.adopt(c, PlanMethod::Gtvp, &params);
         }
         if !guided {
@@ -689,6 +685,10 @@ impl GtvpPlanner {
     /// Adopt a candidate: remember its sides and scales, measure it, and
     /// return it as the plan.
     fn adopt(&mut self, c: Candidate, method: PlanMethod, params: &PlannerParams) -> Plan {
+        if method == PlanMethod::Gtvp {
+            // A guided corridor is kept only from one guided plan to the next.
+            self.route = None;
+        }
         for (i, side, scale) in &c.remember {
             let name = &c.reports[*i].name;
             self.memory.insert(

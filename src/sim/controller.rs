@@ -322,6 +322,29 @@ struct Blend {
     total: f64,
 }
 
+impl Blend {
+    /// How long a move of `jump` (m) is blended over: [`BLEND`], longer for
+    /// a move beyond `jump_limit`, at the same pace.
+    fn duration(jump: f64, jump_limit: f64) -> f64 {
+        BLEND * (jump / jump_limit).max(1.0)
+    }
+
+    /// The targets (feed first) a share `x` (0..1) of the way from `from`
+    /// to `to`: a smoothstep, no velocity jump at either end.
+    fn mix(from: &[f64], to: &[f64], x: f64) -> Vec<f64> {
+        let x = x.clamp(0.0, 1.0);
+        let w = x * x * (3.0 - 2.0 * x);
+        from.iter().zip(to).map(|(a, b)| a + (b - a) * w).collect()
+    }
+}
+
+/// The motor targets of `targets`, feed first.
+fn commands(targets: &BodyTargets) -> Vec<f64> {
+    std::iter::once(targets.feed)
+        .chain(targets.joints.iter().copied())
+        .collect()
+}
+
 /// A plan and the body placed on it.
 struct Placed {
     plan: Plan,
@@ -767,26 +790,15 @@ impl Controller {
         {
             return false;
         }
-        let to = self.mapping.targets(path, s_tip);
-        let from = &self.commanded;
-        let total = BLEND * (jump / self.config.jump_limit).max(1.0);
+        let to = commands(&self.mapping.targets(path, s_tip));
+        let total = Blend::duration(jump, self.config.jump_limit);
         let floor = self.config.safety_distance + self.buffer();
         BLEND_CHECKS.iter().all(|&x| {
-            let w = x * x * (3.0 - 2.0 * x);
-            let mix = |a: f64, b: f64| a + (b - a) * w;
-            let feed = mix(from[0], to.feed);
-            let joints: Vec<f64> = from[1..]
-                .iter()
-                .zip(&to.joints)
-                .map(|(&a, &b)| mix(a, b))
-                .collect();
-            let body = self.mapping.realize(feed, &joints);
+            let q = Blend::mix(&self.commanded, &to, x);
+            let body = self.mapping.realize(q[0], &q[1..]);
             let tau = x * total;
-            (0..obstacles.len()).all(|i| {
-                let shape = self
-                    .forecast
-                    .shape_at(i, tau)
-                    .unwrap_or_else(|| obstacles[i].shape.clone());
+            obstacles.iter().enumerate().all(|(i, o)| {
+                let shape = self.forecast.shape_or(i, tau, &o.shape);
                 body_clearance(&body, [&shape], self.link_radius) >= floor
             })
         })
@@ -817,7 +829,7 @@ impl Controller {
         // move, at the same pace) instead of in one step.
         self.deformations += usize::from(jump > self.config.jump_limit);
         if jump > 0.0 && !self.commanded.is_empty() {
-            let total = BLEND * (jump / self.config.jump_limit).max(1.0);
+            let total = Blend::duration(jump, self.config.jump_limit);
             self.blend = Some(Blend {
                 from: self.commanded.clone(),
                 left: total,
@@ -917,17 +929,10 @@ impl Controller {
         };
         let (s_tip, targets) = self.governed(&self.path, from, s_before, self.s_tip, dt);
         self.s_tip = s_tip;
-        let mut q = Vec::with_capacity(targets.joints.len() + 1);
-        q.push(targets.feed);
-        q.extend_from_slice(&targets.joints);
+        let mut q = commands(&targets);
         if let Some(Blend { from, left, total }) = &mut self.blend {
             *left -= dt;
-            // Smoothstep from the old targets to the new: no velocity jump at either end.
-            let x = (1.0 - *left / *total).clamp(0.0, 1.0);
-            let w = x * x * (3.0 - 2.0 * x);
-            for (a, b) in q.iter_mut().zip(from.iter()) {
-                *a = b + (*a - b) * w;
-            }
+            q = Blend::mix(from, &q, 1.0 - *left / *total);
             if *left <= 0.0 {
                 self.blend = None;
             }
@@ -1084,10 +1089,7 @@ impl Controller {
                 .enumerate()
                 .map(|(i, o)| Obstacle {
                     name: o.name.clone(),
-                    shape: self
-                        .forecast
-                        .shape_at(i, tau)
-                        .unwrap_or_else(|| o.shape.clone()),
+                    shape: self.forecast.shape_or(i, tau, &o.shape),
                 })
                 .collect();
             let predicted = PlanningProblem {

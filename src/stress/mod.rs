@@ -193,11 +193,11 @@ pub fn stress(
 /// headed by why it failed.
 fn write_scenes(outcomes: &[SceneOutcome], options: &StressOptions) -> Result<(), StressError> {
     let out = options.out.as_path();
-    let failing: Vec<&SceneOutcome> = outcomes
+    let written: Vec<&SceneOutcome> = outcomes
         .iter()
         .filter(|o| options.write_all || o.failed())
         .collect();
-    if failing.is_empty() {
+    if written.is_empty() {
         return Ok(());
     }
     let io = |path: &Path| {
@@ -205,7 +205,7 @@ fn write_scenes(outcomes: &[SceneOutcome], options: &StressOptions) -> Result<()
         move |source| StressError::Write { path, source }
     };
     std::fs::create_dir_all(out).map_err(io(out))?;
-    for o in failing {
+    for o in written {
         let path = out.join(format!("{}.toml", o.name));
         let mut text = String::new();
         for f in &o.failures {
