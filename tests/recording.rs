@@ -46,6 +46,7 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
     let reader = std::io::BufReader::new(std::fs::File::open(&rrd).expect("the recording exists"));
     let mut entities = BTreeSet::new();
     let mut blueprint = String::new();
+    let mut blueprint_entities: BTreeMap<String, String> = BTreeMap::new();
     let mut scalars: BTreeMap<String, Vec<(i64, f64)>> = BTreeMap::new();
     for msg in DecoderApp::decode_lazy(reader) {
         let msg = msg.expect("a valid message");
@@ -55,6 +56,10 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
         let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
         if store.kind() == rerun::StoreKind::Blueprint {
             blueprint.push_str(&format!("{chunk}"));
+            blueprint_entities
+                .entry(chunk.entity_path().to_string())
+                .or_default()
+                .push_str(&format!("{chunk}"));
             continue;
         }
         let path = chunk.entity_path().to_string();
@@ -76,6 +81,12 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
             .flat_map(|s| s.to_vec())
             .collect();
         let ts: Vec<i64> = times.times_raw().to_vec();
+        if path == "/plots/plan_time/decades" {
+            // The log scale's lines: 10 µs, 100 µs and 1 ms at every replan.
+            assert_eq!(values.len(), 3 * ts.len(), "{path}");
+            assert!(values.chunks(3).all(|d| d == [1.0, 2.0, 3.0]), "{path}");
+            continue;
+        }
         assert_eq!(ts.len(), values.len(), "{path}");
         scalars
             .entry(path)
@@ -90,7 +101,8 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
         "/world/robot/key_nodes",
         "/world/task",
         "/plots/clearance/min",
-        "/plots/plan_time_us",
+        "/plots/plan_time/log10_us",
+        "/plots/plan_time/decades",
         "/plots/tracking_error",
         "/plots/min_radius",
         "/plots/clearance/safety",
@@ -134,6 +146,45 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
         );
     }
 
+    // The views' axes (record::blueprint): Figure 9 from 0 to ten safety
+    // distances without a legend, the plan time from 1 µs to 10 ms (log10),
+    // every plot over the whole run, the mode lane on the global time axis.
+    let property = |view_name: &str, archetype: &str| -> String {
+        let view = blueprint_entities
+            .iter()
+            .find(|(path, chunk)| {
+                path.matches('/').count() == 2 && chunk.contains(&format!("[{view_name}]"))
+            })
+            .map(|(path, _)| path.clone())
+            .unwrap_or_else(|| panic!("no view named {view_name}"));
+        blueprint_entities
+            .get(&format!("{view}/{archetype}"))
+            .cloned()
+            .unwrap_or_else(|| panic!("the view {view_name} has no {archetype}"))
+    };
+    let figure9 = "Clearance per key node (Figure 9)";
+    assert!(property(figure9, "ScalarAxis").contains("[[0.0, 150.0]]"));
+    assert!(property(figure9, "PlotLegend").contains("[false]"));
+    let plan_time = "Plan time (log10 µs: 1 = 10 µs, 2 = 100 µs, 3 = 1 ms)";
+    assert!(property(plan_time, "ScalarAxis").contains("[[0.0, 4.0]]"));
+    for plot in [
+        figure9,
+        plan_time,
+        "Tracking error (rad)",
+        "Min radius of curvature",
+    ] {
+        assert!(
+            property(plot, "TimeAxis").contains("TimeAxis:view_range"),
+            "{plot}"
+        );
+    }
+    // LinkAxis::LinkToGlobal is 2.
+    let lane = property("Controller mode", "TimeAxis");
+    assert!(
+        lane.contains("TimeAxis:link") && lane.contains("[2]"),
+        "{lane}"
+    );
+
     // One sim_time point per physics step for the per-step series.
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&summary).expect("summary")).expect("JSON");
@@ -162,9 +213,21 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
     let safety = &scalars["/plots/clearance/safety"];
     assert_eq!(safety.len(), steps);
     assert!(safety.iter().all(|(_, v)| *v == 15.0), "{:?}", &safety[..3]);
+    // The plan time on its log scale: log10 of the summary's microseconds.
+    let log_plan = &scalars["/plots/plan_time/log10_us"];
     assert_eq!(
-        scalars["/plots/plan_time_us"].len(),
+        log_plan.len(),
         s["replans"].as_u64().expect("replans") as usize
+    );
+    let median = s["plan_time_us"]["median"]
+        .as_f64()
+        .expect("median plan time");
+    let mut logs: Vec<f64> = log_plan.iter().map(|(_, v)| *v).collect();
+    logs.sort_by(f64::total_cmp);
+    let logged_median = 10f64.powf(logs[logs.len() / 2]);
+    assert!(
+        (logged_median / median - 1.0).abs() < 0.5,
+        "logged median {logged_median} µs against the summary's {median} µs"
     );
 }
 
@@ -208,7 +271,15 @@ fn recording_does_not_change_the_run() {
     assert_eq!(read(&a), read(&b));
 
     // The crossing's retreat is on the timeline: the mode lane and the event log.
-    let reader = std::io::BufReader::new(std::fs::File::open(&rrd).expect("the recording"));
+    let events = events(&rrd);
+    for expect in ["retreating", "deploying", "plan not adopted"] {
+        assert!(events.contains(expect), "no `{expect}` on the timeline");
+    }
+}
+
+/// The recording's `events` entities (mode lane and event log), as text.
+fn events(rrd: &std::path::Path) -> String {
+    let reader = std::io::BufReader::new(std::fs::File::open(rrd).expect("the recording"));
     let mut events = String::new();
     for msg in DecoderApp::decode_lazy(reader) {
         let Ok(LogMsg::ArrowMsg(store, arrow)) = msg else {
@@ -223,9 +294,36 @@ fn recording_does_not_change_the_run() {
             events.push_str(&format!("{chunk}"));
         }
     }
-    for expect in ["retreating", "deploying", "plan not adopted"] {
-        assert!(events.contains(expect), "no `{expect}` on the timeline");
-    }
+    events
+}
+
+#[test]
+fn an_interval_without_a_plan_is_on_the_timeline_once() {
+    // The box parks on x_end from t = 5 s: one entry where the planner
+    // starts refusing, naming the box, not one per refused replan.
+    let rrd = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("parked_on_end.rrd");
+    gtvp(&[
+        "scene",
+        "parked_on_end",
+        "--quiet",
+        "--save",
+        rrd.to_str().expect("utf-8"),
+    ]);
+    let events = events(&rrd);
+    assert_eq!(
+        events.matches("no plan from here").count(),
+        1,
+        "{}",
+        events
+            .lines()
+            .filter(|l| l.contains("plan"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    assert!(
+        events.contains("no plan from here: x_end is within the margin of box"),
+        "the entry gives the planner's reason, naming the box"
+    );
 }
 
 #[test]

@@ -5,12 +5,15 @@
 //! nothing, so a run gives the same summary with and without recording.
 //! 3-D entities are in metres (the planar scene at z = 0); plots are in the
 //! scene's units. Geometry is logged at the replan rate; per-step scalars
-//! (clearance per key node, tracking error) are buffered and sent as columns
-//! at the end, which keeps the cost of recording a small fraction of a run.
+//! (clearance per key node, tracking error) are buffered and sent as columns:
+//! at the end for a file, every [`STREAM_BATCH`] of simulated time when a
+//! viewer watches, so its plots grow with the run. The layout the viewer
+//! opens on is in [`blueprint`].
 //!
 //! Limitations: the URDF itself is not logged (the `sdk` feature of the rerun
 //! crate has no URDF loader); the links are logged as capsules.
 
+mod blueprint;
 mod top;
 
 use std::path::PathBuf;
@@ -117,6 +120,8 @@ pub struct Recorder {
     /// The controller's mode at the last step, and the unavoidable events logged so far.
     mode: Option<Mode>,
     unavoidable_logged: usize,
+    /// When the interval without a plan that is still going began (s).
+    infeasible_since: Option<f64>,
     /// A viewer watches (spawned or connected): series go out in batches.
     streaming: bool,
     sent_until: f64,
@@ -162,6 +167,7 @@ impl Recorder {
             had_contacts: false,
             mode: None,
             unavoidable_logged: 0,
+            infeasible_since: None,
             streaming: !matches!(sink, Sink::Save(_)),
             sent_until: 0.0,
             until: None,
@@ -173,59 +179,31 @@ impl Recorder {
     }
 
     fn log_static(&mut self, scene: &Scene) -> rerun::RecordingStreamResult<()> {
-        use rerun::blueprint::components::{PanelState, PlayState};
-        use rerun::blueprint::{
-            Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView,
-            StateTimelineView, TextLogView, TimePanel, TimeSeriesView, Vertical,
-        };
-        Blueprint::new(
-            Horizontal::new([
-                // The plane from above first and large, as the paper draws it.
-                Vertical::new([
-                    Spatial2DView::new("Top view").with_origin("/top").into(),
-                    StateTimelineView::new("Controller mode")
-                        .with_origin("/events/mode")
-                        .into(),
-                    TextLogView::new("Events")
-                        .with_contents(["+ /events", "+ /planner"])
-                        .into(),
-                ])
-                .with_row_shares([6.0, 1.0, 2.0])
-                .into(),
-                Vertical::new([
-                    Spatial3DView::new("World (3-D)")
-                        .with_origin("/world")
-                        .into(),
-                    TimeSeriesView::new("Clearance per key node (Figure 9)")
-                        .with_origin("/plots/clearance")
-                        .into(),
-                    TimeSeriesView::new("Plan time (us)")
-                        .with_origin("/plots/plan_time_us")
-                        .into(),
-                    TimeSeriesView::new("Tracking error (rad)")
-                        .with_origin("/plots/tracking_error")
-                        .into(),
-                    TimeSeriesView::new("Min radius of curvature")
-                        .with_origin("/plots/min_radius")
-                        .into(),
-                ])
-                .with_row_shares([3.0, 2.0, 1.0, 1.0, 1.0])
-                .into(),
-            ])
-            .with_column_shares([3.0, 2.0]),
-        )
-        // Open on the simulated-time timeline, at the latest data (a file
-        // opens at its end), with the side panels out of the way of the views.
-        .with_time_panel(
-            TimePanel::new()
-                .with_timeline("sim_time")
-                .with_play_state(PlayState::Following)
-                .with_state(PanelState::Collapsed),
-        )
-        .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
-        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
-        .send(&self.rec, rerun::blueprint::BlueprintActivation::default())?;
         let trails = trails(scene);
+        let axes = blueprint::Axes {
+            safety: self.safety,
+            metre: self.per_metre,
+            top_frame: self.top.frame(scene, &trails),
+        };
+        blueprint::send(&self.rec, &axes)?;
+        self.rec.log_static(
+            "plots/clearance/safety",
+            &rerun::SeriesLines::new()
+                .with_names(["safety distance"])
+                .with_colors([rerun::Color::from_rgb(230, 40, 40)])
+                .with_widths([2.0]),
+        )?;
+        self.rec.log_static(
+            "plots/plan_time/decades",
+            &rerun::SeriesLines::new()
+                .with_names(["10 µs", "100 µs", "1 ms"])
+                .with_colors([
+                    rerun::Color::from_rgb(70, 140, 70),
+                    rerun::Color::from_rgb(170, 150, 60),
+                    rerun::Color::from_rgb(180, 70, 60),
+                ])
+                .with_widths([1.0; 3]),
+        )?;
         self.top.log_static(&self.rec, scene, &trails)?;
         for (i, (o, trail)) in scene.obstacles.iter().zip(&trails).enumerate() {
             let trail: Vec<[f32; 3]> = trail.iter().map(|p| p3(*p, 0.0)).collect();
@@ -340,8 +318,8 @@ impl Recorder {
     }
 
     /// The timeline's events: the controller's mode as a state lane, and a
-    /// log entry at each mode change, rejected plan (with why), contact and
-    /// moment without a safe command.
+    /// log entry at each mode change, rejected plan (with why), interval
+    /// without a plan, contact and moment without a safe command.
     fn log_events(&mut self, v: &StepView<'_>) -> rerun::RecordingStreamResult<()> {
         let mut entries: Vec<(&str, String)> = Vec::new();
         let mode = v.controller.mode();
@@ -362,6 +340,9 @@ impl Recorder {
                 rerun::TextLogLevel::DEBUG,
                 format!("plan not adopted: {}", why.describe()),
             ));
+        }
+        if let Some(r) = v.replan {
+            entries.extend(self.infeasible_interval(v.t, &r.plan));
         }
         let m = v.measurement;
         if m.contacts > 0 && !self.had_contacts {
@@ -445,13 +426,41 @@ impl Recorder {
         Ok(())
     }
 
-    /// Plan time, the path's smallest radius, and a log entry for a plan
+    /// An entry where an interval without a plan begins (with the planner's
+    /// reason) and where it ends (with its length).
+    fn infeasible_interval(&mut self, t: f64, plan: &Plan) -> Option<(&'static str, String)> {
+        match (&plan.infeasible, self.infeasible_since) {
+            (Some(why), None) => {
+                self.infeasible_since = Some(t);
+                Some((
+                    rerun::TextLogLevel::WARN,
+                    format!("no plan from here: {}", why.reason),
+                ))
+            }
+            (None, Some(since)) => {
+                self.infeasible_since = None;
+                Some((
+                    rerun::TextLogLevel::INFO,
+                    format!("a plan again, after {:.2} s without", t - since),
+                ))
+            }
+            _ => None,
+        }
+    }
+
+    /// Plan time (log10 µs), the path's smallest radius, and a log entry for a plan
     /// that was repaired or refused.
     fn log_plan(&mut self, t: f64, replan: &ReplanReport) -> rerun::RecordingStreamResult<()> {
         let plan = &replan.plan;
+        // The plotted plan time is on a log scale, with its decades drawn
+        // as lines: spikes of milliseconds do not flatten the microseconds.
         self.rec.log(
-            "plots/plan_time_us",
-            &rerun::Scalars::new([replan.plan_time_us]),
+            "plots/plan_time/log10_us",
+            &rerun::Scalars::new([replan.plan_time_us.max(1.0).log10()]),
+        )?;
+        self.rec.log(
+            "plots/plan_time/decades",
+            &rerun::Scalars::new([1.0, 2.0, 3.0]),
         )?;
         if plan.status != PlanStatus::Infeasible && plan.metrics.min_radius.is_finite() {
             self.rec.log(

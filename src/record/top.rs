@@ -5,6 +5,9 @@
 //! capsules, GTVP's points E_i, O0, C and K (labelled) for the obstacles
 //! that block, and x_start, x_end with their directions.
 //!
+//! The view is framed on the task ([`TopView::frame`]) and draws y up; the
+//! coordinates it shows under the pointer are therefore (x, -y).
+//!
 //! Limitations: Rerun's 2-D views have no filled polygons; a polygon is
 //! filled with scan lines 1/100 of its height apart, a circle is one filled
 //! point. The margin outline is the obstacle's outline pushed out along
@@ -33,8 +36,43 @@ impl TopView {
         }
     }
 
+    /// A point of the plane in the view: scene units, y drawn up as the
+    /// paper draws it (Rerun's 2-D views put y down, as in images).
     fn p2(&self, p: Vec2) -> [f32; 2] {
-        [(p.x * self.per_metre) as f32, (p.y * self.per_metre) as f32]
+        [
+            (p.x * self.per_metre) as f32,
+            (-p.y * self.per_metre) as f32,
+        ]
+    }
+
+    /// What the view is framed on, as `[x_range, y_range]` in its own
+    /// coordinates: the task, and the obstacles' trails where they come
+    /// within one task length of its middle (a trail can leave for far
+    /// away); at least half a task length high, padded by a twentieth.
+    pub fn frame(&self, scene: &Scene, trails: &[Vec<Vec2>]) -> [[f64; 2]; 2] {
+        let task = &scene.task;
+        let length = (task.end - task.start).norm().max(1e-3);
+        let middle = (task.start + task.end) * 0.5;
+        let near = trails
+            .iter()
+            .flatten()
+            .filter(|p| (**p - middle).norm() <= length);
+        let (mut lo, mut hi) = (task.start.inf(&task.end), task.start.sup(&task.end));
+        for p in near {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let half_height = ((hi.y - lo.y) * 0.5).max(0.25 * length);
+        let (y_mid, pad) = ((lo.y + hi.y) * 0.5, 0.05 * length);
+        let (lo, hi) = (
+            Vec2::new(lo.x - pad, y_mid - half_height - pad),
+            Vec2::new(hi.x + pad, y_mid + half_height + pad),
+        );
+        let (a, b) = (self.p2(lo), self.p2(hi));
+        [
+            [a[0].min(b[0]) as f64, a[0].max(b[0]) as f64],
+            [a[1].min(b[1]) as f64, a[1].max(b[1]) as f64],
+        ]
     }
 
     /// The task's ends with their directions, and every obstacle's trail
