@@ -9,7 +9,8 @@
 #   - the Rerun viewer, rerun-sdk==0.36.3 from PyPI, with pip.
 # Each picture is a run recorded to target/screenshots/, opened by the viewer
 # in headless mode (no window, no notification), and saved by the viewer's
-# own screenshot call once the file has loaded.
+# own screenshot call once the file has loaded; the viewer's top bar is cut
+# off (with Pillow, which rerun-sdk installs).
 #
 # Usage: docs/screenshots.sh [OUT_DIR]   (default: docs)
 set -euo pipefail
@@ -55,15 +56,29 @@ try:
     if os.path.exists(png):
         os.remove(png)
     client.save_screenshot(png)
-    for _ in range(100):
-        if os.path.exists(png) and os.path.getsize(png) > 0:
-            break
+    # The viewer writes the file after the call returns: wait until it is
+    # there and has stopped growing.
+    size = -1
+    for _ in range(200):
         time.sleep(0.1)
+        now = os.path.getsize(png) if os.path.exists(png) else -1
+        if now > 0 and now == size:
+            break
+        size = now
 finally:
     viewer.terminate()
     viewer.wait()
 if not os.path.exists(png):
     sys.exit(f"the viewer saved no screenshot to {png}")
+# The viewer's top bar (its menu, and badges such as "Software rasterizer"
+# that describe this headless machine, not the run) ends at a one-pixel line
+# across the window: the picture starts below it. Pillow comes with rerun-sdk.
+from PIL import Image
+im = Image.open(png).convert("RGB")
+w, h = im.size
+row = lambda y: {im.getpixel((x, y)) for x in range(0, w, 25)}
+cut = next((y + 1 for y in range(8, 80) if len(row(y)) == 1 and row(y) != row(y - 1)), 0)
+im.crop((0, cut, w, h)).save(png)
 print(f"wrote {png}")
 PY
 }

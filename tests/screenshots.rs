@@ -48,7 +48,8 @@ fn the_picture_script_makes_both_pictures_where_the_viewer_is_installed() {
     for name in ["five_obstacles.png", "crossing.png"] {
         let bytes = std::fs::read(out.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
         let (w, h) = png_size(&bytes).unwrap_or_else(|| panic!("{name} is not a PNG"));
-        assert!(w >= 1600 && h >= 900, "{name} is {w}x{h}");
+        // The 1600x900 window without the viewer's top bar (about 30 px).
+        assert!(w == 1600 && (840..900).contains(&h), "{name} is {w}x{h}");
         assert!(
             bytes.len() > 100_000,
             "{name} is nearly empty: {} bytes",
