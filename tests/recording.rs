@@ -270,15 +270,26 @@ fn recording_does_not_change_the_run() {
     };
     assert_eq!(read(&a), read(&b));
 
-    // The crossing's retreat is on the timeline: the mode lane and the event log.
+    // The crossing's retreat is on the timeline: the mode lane and the event
+    // log; and the planner's log says the disc is now passed on the other side.
     let events = events(&rrd);
     for expect in ["retreating", "deploying", "plan not adopted"] {
         assert!(events.contains(expect), "no `{expect}` on the timeline");
     }
+    let planner = text_under(&rrd, "/planner");
+    assert!(
+        planner.contains("sides changed: disc"),
+        "no side change in the planner's log"
+    );
 }
 
 /// The recording's `events` entities (mode lane and event log), as text.
 fn events(rrd: &std::path::Path) -> String {
+    text_under(rrd, "/events")
+}
+
+/// The recording's entities under `prefix`, as text.
+fn text_under(rrd: &std::path::Path, prefix: &str) -> String {
     let reader = std::io::BufReader::new(std::fs::File::open(rrd).expect("the recording"));
     let mut events = String::new();
     for msg in DecoderApp::decode_lazy(reader) {
@@ -289,7 +300,7 @@ fn events(rrd: &std::path::Path) -> String {
             continue;
         };
         if store.kind() == rerun::StoreKind::Recording
-            && chunk.entity_path().to_string().starts_with("/events")
+            && chunk.entity_path().to_string().starts_with(prefix)
         {
             events.push_str(&format!("{chunk}"));
         }

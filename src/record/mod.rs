@@ -21,7 +21,7 @@ use std::path::PathBuf;
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
 use crate::geometry::Vec2;
-use crate::planner::{Obstacle, ObstacleReport, Plan, PlanMethod, PlanStatus, PlannerKind};
+use crate::planner::{Obstacle, ObstacleReport, Plan, PlanMethod, PlanStatus, PlannerKind, Side};
 use crate::scene::Scene;
 use crate::sim::controller::{Mode, ReplanReport};
 use crate::sim::run::{Observer, StepView};
@@ -122,6 +122,8 @@ pub struct Recorder {
     unavoidable_logged: usize,
     /// When the interval without a plan that is still going began (s).
     infeasible_since: Option<f64>,
+    /// The side each obstacle was last passed on.
+    sides: std::collections::BTreeMap<String, Side>,
     /// A viewer watches (spawned or connected): series go out in batches.
     streaming: bool,
     sent_until: f64,
@@ -168,6 +170,7 @@ impl Recorder {
             mode: None,
             unavoidable_logged: 0,
             infeasible_since: None,
+            sides: Default::default(),
             streaming: !matches!(sink, Sink::Save(_)),
             sent_until: 0.0,
             until: None,
@@ -449,9 +452,11 @@ impl Recorder {
     }
 
     /// Plan time (log10 µs), the path's smallest radius, and a log entry for a plan
-    /// that was repaired or refused.
+    /// that was repaired, refused, searched or passes an obstacle on the
+    /// other side than the plan before.
     fn log_plan(&mut self, t: f64, replan: &ReplanReport) -> rerun::RecordingStreamResult<()> {
         let plan = &replan.plan;
+        self.log_side_changes(t, plan)?;
         // The plotted plan time is on a log scale, with its decades drawn
         // as lines: spikes of milliseconds do not flatten the microseconds.
         self.rec.log(
@@ -491,6 +496,31 @@ impl Recorder {
                 .log("planner", &rerun::TextLog::new(text).with_level(level))?;
         }
         Ok(())
+    }
+
+    /// A log entry naming the obstacles a plan passes on the other side
+    /// than the last plan that passed them (a search over the sides, or the
+    /// paper's side rule following the fuzzy centre across the line).
+    fn log_side_changes(&mut self, t: f64, plan: &Plan) -> rerun::RecordingStreamResult<()> {
+        let mut changed = Vec::new();
+        for o in &plan.obstacles {
+            let Some(side) = o.side else {
+                continue;
+            };
+            if let Some(before) = self.sides.insert(o.name.clone(), side)
+                && before != side
+            {
+                changed.push(format!("{} {:?} -> {:?}", o.name, before, side));
+            }
+        }
+        if changed.is_empty() {
+            return Ok(());
+        }
+        let text = format!("t = {t:.2} s: sides changed: {}", changed.join(", "));
+        self.rec.log(
+            "planner",
+            &rerun::TextLog::new(text).with_level(rerun::TextLogLevel::INFO),
+        )
     }
 
     /// Obstacles as wireframe prisms at their current poses, with the GTVP
