@@ -188,7 +188,9 @@ fn reported_clearance_matches_an_independent_computation_from_the_trace() {
     println!("6000 steps: largest difference {worst:.4} mm; minimum clearance {overall:.2} mm");
 
     // The time budget names every part of the step once, and its parts add
-    // up to no more than the run's wall time (nothing counted twice).
+    // up to no more than the run's wall time (nothing counted twice) and to
+    // nearly all of it (nothing left out: judging the plans once was, 46 %
+    // of the wall time of this run).
     let timing = s["timing"].as_object().expect("timing");
     let parts: Vec<&str> = timing.keys().map(String::as_str).collect();
     let mut want = [
@@ -196,6 +198,7 @@ fn reported_clearance_matches_an_independent_computation_from_the_trace() {
         "planning",
         "placing",
         "look_ahead",
+        "judging",
         "controller",
         "physics",
         "measurement",
@@ -208,7 +211,7 @@ fn reported_clearance_matches_an_independent_computation_from_the_trace() {
     assert_eq!(got, want);
     for (name, p) in timing {
         let per = p["per"].as_str().expect("per");
-        let replan = ["planning", "placing", "look_ahead"].contains(&name.as_str());
+        let replan = ["planning", "placing", "look_ahead", "judging"].contains(&name.as_str());
         assert_eq!(per, if replan { "replan" } else { "step" }, "{name}");
         let (median, p99) = (
             p["median_us"].as_f64().unwrap_or(-1.0),
@@ -219,7 +222,7 @@ fn reported_clearance_matches_an_independent_computation_from_the_trace() {
     let total: f64 = timing.values().filter_map(|p| p["total_s"].as_f64()).sum();
     let wall = s["wall_seconds"].as_f64().expect("wall_seconds");
     assert!(
-        total > 0.0 && total <= wall,
+        0.9 * wall <= total && total <= wall,
         "parts {total} s against wall {wall} s"
     );
 }

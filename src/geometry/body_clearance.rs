@@ -30,7 +30,19 @@ pub fn body_clearance<'a>(
     shapes: impl IntoIterator<Item = &'a WorldShape>,
     radius: f64,
 ) -> f64 {
-    shapes.into_iter().fold(f64::INFINITY, |best, shape| {
+    body_clearance_below(nodes, shapes, radius, f64::INFINITY)
+}
+
+/// The body's clearance to the shapes where it is below `bound`, else
+/// `bound` exactly: a running minimum over many bodies or instants passes
+/// itself as the bound, and only links that could beat it are measured.
+pub fn body_clearance_below<'a>(
+    nodes: &[Vec2],
+    shapes: impl IntoIterator<Item = &'a WorldShape>,
+    radius: f64,
+    bound: f64,
+) -> f64 {
+    shapes.into_iter().fold(bound, |best, shape| {
         chain_clearance(nodes, shape, radius, best)
     })
 }

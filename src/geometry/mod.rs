@@ -18,7 +18,7 @@ pub mod offset;
 pub mod shape;
 pub mod units;
 
-pub use body_clearance::body_clearance;
+pub use body_clearance::{body_clearance, body_clearance_below};
 pub use curve_distance::curve_distance;
 pub use distance::{
     closest_point, point_segment_distance, point_shape_distance, segment_segment_distance,

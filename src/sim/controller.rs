@@ -42,7 +42,7 @@
 use std::time::Instant;
 
 use super::forecast::Forecast;
-use crate::geometry::{Vec2, body_clearance, point_segment_distance};
+use crate::geometry::{Vec2, body_clearance, body_clearance_below, point_segment_distance};
 use crate::named::Named;
 use crate::planner::{Bezier, Obstacle, PathPlanner, Plan, PlanStatus, PlanningProblem, shapes};
 use crate::robot::{ArcLengthPath, BodyTargets, FollowTheLeader, SnakeModel};
@@ -251,6 +251,9 @@ pub struct ReplanReport {
     pub planner_us: f64,
     /// Planning ahead on the predicted obstacles and the way-out check (us).
     pub look_ahead_us: f64,
+    /// Judging the placed plan (side switch, jump, the forecast of
+    /// deploying on it and of the way out, a deformation) and adopting it (us).
+    pub judging_us: f64,
     pub adopted: bool,
     /// Largest key-node displacement the plan asked for (m).
     pub jump: f64,
@@ -580,6 +583,7 @@ impl Controller {
         let looking = Instant::now();
         let outlook = self.update_outlook(problem);
         let look_ahead_us = looking.elapsed().as_secs_f64() * 1e6;
+        let judging = Instant::now();
         let Placed {
             plan,
             body,
@@ -622,6 +626,7 @@ impl Controller {
             plan_time_us,
             planner_us,
             look_ahead_us,
+            judging_us: judging.elapsed().as_secs_f64() * 1e6,
             adopted,
             jump,
             body_clearance: clear,
@@ -1258,7 +1263,8 @@ impl Controller {
                 let Some(shape) = self.forecast.shape_at(i, tau) else {
                     continue;
                 };
-                let d = body_clearance(&body.realized, [&shape], self.link_radius);
+                // Bounded by the worst so far: the same minimum, fewer exact distances.
+                let d = body_clearance_below(&body.realized, [&shape], self.link_radius, worst.0);
                 if d < worst.0 {
                     worst = (d, Some(i));
                 }

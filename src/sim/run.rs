@@ -70,7 +70,7 @@ pub const AT_END: f64 = 0.005;
 pub const APPROACH_SLACK: f64 = 1.0;
 
 /// The parts of a physics step the time budget splits it into, in order.
-/// `planning`, `placing` and `look_ahead` happen on replan steps only.
+/// `planning`, `placing`, `look_ahead` and `judging` happen on replan steps only.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Part {
@@ -82,6 +82,8 @@ pub enum Part {
     Placing,
     /// Planning ahead on the predicted obstacles, the way-out check.
     LookAhead,
+    /// Judging the placed plan against the forecast, and adopting it.
+    Judging,
     /// The controller's advance: forecast, mode, joint targets, motor commands.
     Controller,
     /// The rapier step.
@@ -95,11 +97,12 @@ pub enum Part {
 }
 
 impl Part {
-    pub const ALL: [Part; 9] = [
+    pub const ALL: [Part; 10] = [
         Part::Obstacles,
         Part::Planning,
         Part::Placing,
         Part::LookAhead,
+        Part::Judging,
         Part::Controller,
         Part::Physics,
         Part::Measurement,
@@ -113,6 +116,7 @@ impl Part {
             Part::Planning => "planning",
             Part::Placing => "placing",
             Part::LookAhead => "look_ahead",
+            Part::Judging => "judging",
             Part::Controller => "controller",
             Part::Physics => "physics",
             Part::Measurement => "measurement",
@@ -123,7 +127,10 @@ impl Part {
 
     /// Timed on replan steps only.
     pub fn per_replan(self) -> bool {
-        matches!(self, Part::Planning | Part::Placing | Part::LookAhead)
+        matches!(
+            self,
+            Part::Planning | Part::Placing | Part::LookAhead | Part::Judging
+        )
     }
 }
 
@@ -457,6 +464,7 @@ impl<'a> Run<'a> {
             self.summary
                 .time(Part::Placing, r.plan_time_us - r.planner_us);
             self.summary.time(Part::LookAhead, r.look_ahead_us);
+            self.summary.time(Part::Judging, r.judging_us);
             clock.skip();
         }
         let targets = self.drive_motors(t);
