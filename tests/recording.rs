@@ -120,6 +120,11 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
     ] {
         expected.push(format!("/world/obstacles/rectangle/{part}"));
     }
+    // The top view: the obstacle drawn once in its frame, the frame moved.
+    for part in ["body", "body/fill", "body/margin", "trail"] {
+        expected.push(format!("/top/obstacles/rectangle/{part}"));
+    }
+    expected.extend(["/top/path", "/top/robot", "/top/task"].map(String::from));
     expected.extend((1..=18).map(|i| format!("/world/robot/link{i}")));
     expected.extend((1..=19).map(|i| format!("/plots/clearance/d{i}")));
     for e in &expected {

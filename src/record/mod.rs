@@ -208,6 +208,13 @@ impl Recorder {
                 .with_widths([1.0; 3]),
         )?;
         self.top.log_static(&self.rec, scene, &trails)?;
+        // The obstacles' frames at t = 0, before the first replan moves them.
+        self.rec.set_duration_secs("sim_time", 0.0);
+        self.rec.set_time_sequence("step", 0);
+        for o in &scene.obstacles {
+            self.top
+                .log_pose(&self.rec, &o.name, &scene.pose_at(o, 0.0))?;
+        }
         for (i, (o, trail)) in scene.obstacles.iter().zip(&trails).enumerate() {
             let trail: Vec<[f32; 3]> = trail.iter().map(|p| p3(*p, 0.0)).collect();
             self.rec.log_static(
@@ -389,7 +396,14 @@ impl Recorder {
         obstacles: &[Obstacle],
         plan: &Plan,
     ) -> rerun::RecordingStreamResult<()> {
-        self.top.log_obstacles(&self.rec, obstacles, plan)?;
+        let poses: Vec<_> = v
+            .scene
+            .obstacles
+            .iter()
+            .map(|o| v.scene.pose_at(o, v.t))
+            .collect();
+        self.top
+            .log_obstacles(&self.rec, (obstacles, &poses), plan)?;
         self.top
             .log_path(&self.rec, plan, v.controller.pieces(), obstacles)?;
         let radius = v.world.links.first().map_or(0.0, |l| l.radius);

@@ -17,7 +17,7 @@
 use rerun::RecordingStream;
 
 use super::colour;
-use crate::geometry::{Vec2, WorldShape, point_shape_distance};
+use crate::geometry::{Pose2, Vec2, WorldShape, point_shape_distance};
 use crate::planner::{Obstacle, Plan};
 use crate::scene::Scene;
 
@@ -27,12 +27,23 @@ const PATH_SAMPLES: usize = 8;
 /// The 2-D drawing of the plane, in scene units.
 pub(super) struct TopView {
     per_metre: f64,
+    /// Each obstacle's shape in its own frame (drawn once, moved by a transform).
+    local: Vec<WorldShape>,
+    /// The margin each obstacle's outline was last drawn with (m).
+    margin_drawn: Vec<Option<f64>>,
 }
 
 impl TopView {
     pub fn new(scene: &Scene) -> Self {
+        let local: Vec<WorldShape> = scene
+            .obstacles
+            .iter()
+            .map(|o| o.shape.placed(&Pose2::new(Vec2::zeros(), 0.0)))
+            .collect();
         Self {
             per_metre: scene.units.from_si(),
+            margin_drawn: vec![None; local.len()],
+            local,
         }
     }
 
@@ -107,41 +118,69 @@ impl TopView {
                     .with_colors([colour(i)])
                     .with_radii([rerun::Radius::new_ui_points(0.5)]),
             )?;
+            // The fill, once, in the obstacle's frame (`body`), which each
+            // replan moves by a transform: the scan lines are not sent again.
+            let fill = format!("top/obstacles/{}/body/fill", o.name);
+            match &self.local[i] {
+                WorldShape::Circle { center, radius } => rec.log_static(
+                    fill,
+                    &rerun::Points2D::new([self.p2(*center)])
+                        .with_radii([(radius * self.per_metre) as f32])
+                        .with_colors([colour(i)]),
+                )?,
+                shape @ WorldShape::Polygon { .. } => rec.log_static(
+                    fill,
+                    &rerun::LineStrips2D::new(self.scan_lines(shape))
+                        .with_colors([colour(i)])
+                        .with_radii([rerun::Radius::new_ui_points(1.5)]),
+                )?,
+            }
         }
         Ok(())
     }
 
     /// The obstacles at their current poses, filled, with margin outlines and
     /// GTVP's points for those that block.
-    pub fn log_obstacles(
+    /// Where an obstacle's frame (its fill and margin) is now. The view
+    /// draws y up, (x, -y): a turn by theta is one by -theta there.
+    pub fn log_pose(
         &self,
         rec: &RecordingStream,
-        obstacles: &[Obstacle],
+        name: &str,
+        pose: &Pose2,
+    ) -> rerun::RecordingStreamResult<()> {
+        let [x, y] = self.p2(pose.translation);
+        rec.log(
+            format!("top/obstacles/{name}/body"),
+            &rerun::Transform3D::from_translation_rotation(
+                [x, y, 0.0],
+                rerun::RotationAxisAngle::new(
+                    [0.0, 0.0, 1.0],
+                    rerun::Angle::from_radians(-pose.angle as f32),
+                ),
+            ),
+        )
+    }
+
+    pub fn log_obstacles(
+        &mut self,
+        rec: &RecordingStream,
+        (obstacles, poses): (&[Obstacle], &[Pose2]),
         plan: &Plan,
     ) -> rerun::RecordingStreamResult<()> {
-        for (i, o) in obstacles.iter().enumerate() {
+        for (i, (o, pose)) in obstacles.iter().zip(poses).enumerate() {
             let path = format!("top/obstacles/{}", o.name);
             let c = colour(i);
-            match &o.shape {
-                WorldShape::Circle { center, radius } => rec.log(
-                    format!("{path}/fill"),
-                    &rerun::Points2D::new([self.p2(*center)])
-                        .with_radii([(radius * self.per_metre) as f32])
-                        .with_colors([c]),
-                )?,
-                WorldShape::Polygon { .. } => rec.log(
-                    format!("{path}/fill"),
-                    &rerun::LineStrips2D::new(self.scan_lines(&o.shape))
+            self.log_pose(rec, &o.name, pose)?;
+            if self.margin_drawn[i] != Some(plan.margin) {
+                self.margin_drawn[i] = Some(plan.margin);
+                rec.log(
+                    format!("{path}/body/margin"),
+                    &rerun::LineStrips2D::new([self.margin_outline(&self.local[i], plan.margin)])
                         .with_colors([c])
-                        .with_radii([rerun::Radius::new_ui_points(1.5)]),
-                )?,
+                        .with_radii([rerun::Radius::new_ui_points(0.75)]),
+                )?;
             }
-            rec.log(
-                format!("{path}/margin"),
-                &rerun::LineStrips2D::new([self.margin_outline(&o.shape, plan.margin)])
-                    .with_colors([c])
-                    .with_radii([rerun::Radius::new_ui_points(0.75)]),
-            )?;
             let report = plan
                 .obstacles
                 .iter()
