@@ -20,6 +20,29 @@ pub struct ArcLengthPath {
     points: Vec<Vec2>,
     /// `s[i]`: arc length from the start to `points[i]`.
     s: Vec<f64>,
+    /// Bounding boxes (min, max) of the segments in runs of [`RUN`]: box `j`
+    /// holds `points[j RUN ..= (j + 1) RUN]`, so a nearest-point query skips
+    /// runs that cannot hold a nearer point.
+    boxes: Vec<(Vec2, Vec2)>,
+}
+
+/// Segments per bounding box of [`ArcLengthPath::nearest`].
+const RUN: usize = 16;
+
+/// Slack (m) on the bounds the chord walks and the nearest-point query
+/// skip by: well above the rounding of arc lengths summed over a path, well
+/// below any distance the callers compare.
+const SKIP_SLACK: f64 = 1e-9;
+
+/// The point of a path nearest to a query point (the first such in the
+/// path's order).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Nearest {
+    /// The segment it lies on, from its start to its end point.
+    pub segment: (Vec2, Vec2),
+    /// Arc length of the nearest point.
+    pub arc: f64,
+    pub distance: f64,
 }
 
 /// Samples per Bezier piece: pieces are about 10 cm long at most, so at a
@@ -47,7 +70,21 @@ impl ArcLengthPath {
             }
             s.push(acc);
         }
-        Self { points, s }
+        let boxes = points
+            .windows(2)
+            .collect::<Vec<_>>()
+            .chunks(RUN)
+            .map(|run| {
+                let mut lo = run[0][0];
+                let mut hi = lo;
+                for w in run {
+                    lo = lo.inf(&w[1]);
+                    hi = hi.sup(&w[1]);
+                }
+                (lo, hi)
+            })
+            .collect();
+        Self { points, s, boxes }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -92,13 +129,21 @@ impl ArcLengthPath {
 
     /// The last point before arc length `s` that is `chord` away from `from`
     /// (searching backwards), with its arc length; `None` when the path's start
-    /// is reached first.
+    /// is reached first. `from` is the path's point at `s` (every caller's):
+    /// the walk starts a chord's arc length back, since the polyline is
+    /// no shorter than the straight line, no point nearer in arc length is
+    /// `chord` away.
     pub fn back_chord(&self, s: f64, from: Vec2, chord: f64) -> Option<(f64, Vec2)> {
         if self.points.len() < 2 {
             return None;
         }
         let mut i = self.segment_at(s);
         let mut hi = (s, self.interpolate(i, s));
+        let skip_to = self.segment_at(s - chord + SKIP_SLACK);
+        if skip_to < i {
+            hi = (self.s[skip_to + 1], self.points[skip_to + 1]);
+            i = skip_to;
+        }
         loop {
             let lo = (self.s[i], self.points[i]);
             if (lo.1 - from).norm() >= chord {
@@ -118,7 +163,8 @@ impl ArcLengthPath {
 impl ArcLengthPath {
     /// The first point after arc length `s` that is `chord` away from `from`
     /// (searching forwards), with its arc length; `None` when the path's end
-    /// is reached first.
+    /// is reached first. `from` is the path's point at `s`, as for
+    /// [`Self::back_chord`], which lets the walk start a chord's arc length on.
     pub fn forward_chord(&self, s: f64, from: Vec2, chord: f64) -> Option<(f64, Vec2)> {
         let n = self.points.len();
         if n < 2 {
@@ -126,6 +172,11 @@ impl ArcLengthPath {
         }
         let mut i = self.segment_at(s);
         let mut lo = (s, self.interpolate(i, s));
+        let skip_to = self.segment_at(s + chord - SKIP_SLACK);
+        if skip_to > i {
+            lo = (self.s[skip_to], self.points[skip_to]);
+            i = skip_to;
+        }
         loop {
             let hi = (self.s[i + 1], self.points[i + 1]);
             if (hi.1 - from).norm() >= chord {
@@ -139,6 +190,69 @@ impl ArcLengthPath {
             lo = hi;
             i += 1;
         }
+    }
+
+    /// The point of the path nearest to `c`, among the segments up to the
+    /// first that ends beyond arc length `reach`; `None` when they all have
+    /// zero length. The answer is the full scan's (the first nearest in the
+    /// path's order), found in two passes over runs of [`RUN`] segments: the
+    /// run whose bounding box is nearest gives a bound, then only the runs
+    /// whose box is within that bound are scanned.
+    pub fn nearest(&self, c: Vec2, reach: f64) -> Option<Nearest> {
+        if self.points.len() < 2 {
+            return None;
+        }
+        let last = self.s[1..]
+            .partition_point(|&x| x <= reach)
+            .min(self.points.len() - 2);
+        let runs = last / RUN + 1;
+        let box_distance =
+            |(lo, hi): (Vec2, Vec2)| (lo - c).sup(&(c - hi)).sup(&Vec2::zeros()).norm();
+        let segments = |run: usize| run * RUN..((run + 1) * RUN).min(last + 1);
+        let (closest, _) = self.boxes[..runs]
+            .iter()
+            .map(|&b| box_distance(b))
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |a, (i, d)| if d < a.1 { (i, d) } else { a },
+            );
+        let bound = self
+            .nearest_among(c, segments(closest), None)
+            .map_or(f64::INFINITY, |b| b.distance);
+        let mut best = None;
+        for (run, &b) in self.boxes[..runs].iter().enumerate() {
+            if box_distance(b) <= bound + SKIP_SLACK {
+                best = self.nearest_among(c, segments(run), best);
+            }
+        }
+        best
+    }
+
+    /// The scan of [`Self::nearest`] over `segments`, from `best` so far.
+    fn nearest_among(
+        &self,
+        c: Vec2,
+        segments: std::ops::Range<usize>,
+        mut best: Option<Nearest>,
+    ) -> Option<Nearest> {
+        for i in segments {
+            let (a, b) = (self.points[i], self.points[i + 1]);
+            let d = b - a;
+            let len = d.norm();
+            if len > 0.0 {
+                let f = ((c - a).dot(&d) / (len * len)).clamp(0.0, 1.0);
+                let distance = (c - (a + d * f)).norm();
+                if best.is_none_or(|b: Nearest| distance < b.distance) {
+                    best = Some(Nearest {
+                        segment: (a, b),
+                        arc: self.s[i] + f * len,
+                        distance,
+                    });
+                }
+            }
+        }
+        best
     }
 }
 
@@ -403,6 +517,120 @@ mod tests {
                     velocity: 1.0,
                 })
                 .collect(),
+        }
+    }
+
+    /// A random walk of `n` steps up to 40 mm (some of zero length), from
+    /// the seed's digits: polylines with kinks, folds and repeated points.
+    fn wiggle(seed: u64, n: usize) -> ArcLengthPath {
+        let mut x = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let mut next = move || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut p = Vec2::zeros();
+        let mut heading: f64 = 0.0;
+        let mut pts = vec![p];
+        for _ in 0..n {
+            heading += (next() - 0.5) * 2.0;
+            let step = if next() < 0.05 { 0.0 } else { 0.04 * next() };
+            p += Vec2::new(heading.cos(), heading.sin()) * step;
+            pts.push(p);
+        }
+        ArcLengthPath::from_points(pts)
+    }
+
+    /// The walks the chord searches skip: every point from `s` on.
+    fn back_chord_by_every_point(
+        path: &ArcLengthPath,
+        s: f64,
+        from: Vec2,
+        chord: f64,
+    ) -> Option<(f64, Vec2)> {
+        let mut i = path.segment_at(s);
+        let mut hi = (s, path.interpolate(i, s));
+        loop {
+            let lo = (path.s[i], path.points[i]);
+            if (lo.1 - from).norm() >= chord {
+                let f = chord_crossing(hi.1, lo.1, from, chord);
+                return Some((hi.0 + (lo.0 - hi.0) * f, hi.1 + (lo.1 - hi.1) * f));
+            }
+            if i == 0 {
+                return None;
+            }
+            hi = lo;
+            i -= 1;
+        }
+    }
+
+    fn forward_chord_by_every_point(
+        path: &ArcLengthPath,
+        s: f64,
+        from: Vec2,
+        chord: f64,
+    ) -> Option<(f64, Vec2)> {
+        let n = path.points.len();
+        let mut i = path.segment_at(s);
+        let mut lo = (s, path.interpolate(i, s));
+        loop {
+            let hi = (path.s[i + 1], path.points[i + 1]);
+            if (hi.1 - from).norm() >= chord {
+                let f = chord_crossing(lo.1, hi.1, from, chord);
+                return Some((lo.0 + (hi.0 - lo.0) * f, lo.1 + (hi.1 - lo.1) * f));
+            }
+            if i + 2 >= n {
+                return None;
+            }
+            lo = hi;
+            i += 1;
+        }
+    }
+
+    /// The nearest point by a scan of every segment up to `reach`.
+    fn nearest_by_every_segment(path: &ArcLengthPath, c: Vec2, reach: f64) -> Option<Nearest> {
+        let mut best = None;
+        for i in 0..path.points.len().saturating_sub(1) {
+            best = path.nearest_among(c, i..i + 1, best);
+            if path.s[i + 1] > reach {
+                break;
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn the_chord_searches_and_the_nearest_point_agree_with_the_full_walks() {
+        for seed in 0..200 {
+            let path = wiggle(seed, 20 + (seed as usize * 7) % 300);
+            let length = path.length();
+            for k in 0..=20 {
+                let s = length * k as f64 / 20.0;
+                let from = path.at(s);
+                for chord in [0.0, 0.01, 0.155, 0.6] {
+                    assert_eq!(
+                        path.back_chord(s, from, chord),
+                        back_chord_by_every_point(&path, s, from, chord),
+                        "back_chord, seed {seed}, s {s}, chord {chord}"
+                    );
+                    assert_eq!(
+                        path.forward_chord(s, from, chord),
+                        forward_chord_by_every_point(&path, s, from, chord),
+                        "forward_chord, seed {seed}, s {s}, chord {chord}"
+                    );
+                }
+                let c = from + Vec2::new(0.3 * (k as f64 - 10.0) / 10.0, 0.05 * seed as f64 % 0.4);
+                for reach in [0.0, 0.5 * length, f64::INFINITY] {
+                    assert_eq!(
+                        path.nearest(c, reach),
+                        nearest_by_every_segment(&path, c, reach),
+                        "nearest, seed {seed}, point {c:?}, reach {reach}"
+                    );
+                }
+            }
         }
     }
 

@@ -10,5 +10,5 @@
 pub mod follow;
 pub mod model;
 
-pub use follow::{ArcLengthPath, BodyTargets, FollowTheLeader, Unfollowable};
+pub use follow::{ArcLengthPath, BodyTargets, FollowTheLeader, Nearest, Unfollowable};
 pub use model::{JointModel, LinkModel, RobotError, SnakeModel};

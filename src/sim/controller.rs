@@ -315,6 +315,8 @@ pub struct Controller {
     deformations: usize,
     /// The tracking lag the forecast allows for (m; see [`LAG_DECAY`]).
     lag: f64,
+    /// The last path whose followability was swept, and the answer.
+    followability: (Vec<Vec2>, bool),
 }
 
 /// A smoothstep from the joint targets (feed first) commanded when a path
@@ -491,6 +493,7 @@ impl Controller {
             side_switches: 0,
             deformations: 0,
             lag: 0.0,
+            followability: (Vec::new(), true),
             speed_limits: std::iter::once(robot.feed.velocity)
                 .chain(robot.joints.iter().map(|j| j.velocity))
                 .map(|v| if v > 0.0 { v } else { f64::INFINITY })
@@ -669,7 +672,7 @@ impl Controller {
                 self.link_radius,
             );
             let followable = match self.config.adoption {
-                Adoption::Checked => clear >= need && self.mapping.followable(&path).is_ok(),
+                Adoption::Checked => clear >= need && self.followable(&path),
                 Adoption::Always => true,
             };
             if (clear >= need && followable)
@@ -693,6 +696,19 @@ impl Controller {
                 FOLLOW_RAISE
             };
         }
+    }
+
+    /// Whether the joints can follow `path` ([`FollowTheLeader::followable`]),
+    /// the sweep remembered for the last path: while nothing blocks, the
+    /// planner returns the same path tick after tick.
+    fn followable(&mut self, path: &ArcLengthPath) -> bool {
+        let (points, answer) = &mut self.followability;
+        if points.as_slice() != path.points() || points.is_empty() {
+            *answer = self.mapping.followable(path).is_ok();
+            points.clear();
+            points.extend_from_slice(path.points());
+        }
+        *answer
     }
 
     /// Plan ahead (checked adoption only) and carry a committed retreat on.
@@ -789,7 +805,7 @@ impl Controller {
             || self.s_tip <= 0.0
             || self.commanded.is_empty()
             || self
-                .tip_at_most(self.path.points(), path, obstacles, margin)
+                .tip_at_most(&self.path, path, obstacles, margin)
                 .is_finite()
             || self.retreat_keeps_clear()
         {
@@ -1086,7 +1102,7 @@ impl Controller {
         }
         let floor = self.config.safety_distance + self.buffer();
         let mut fork = self.planner.fork();
-        let held = self.path.points();
+        let held = &self.path;
         for &tau in LOOK_AHEAD.iter().filter(|&&tau| tau <= horizon) {
             let obstacles: Vec<Obstacle> = problem
                 .obstacles
@@ -1144,7 +1160,7 @@ impl Controller {
     /// there is none).
     fn tip_at_most(
         &self,
-        held: &[Vec2],
+        held: &ArcLengthPath,
         future: &ArcLengthPath,
         obstacles: &[Obstacle],
         margin: f64,
@@ -1159,8 +1175,7 @@ impl Controller {
             if now.distance - r > self.link_lengths_max + 2.0 * margin {
                 continue;
             }
-            let switched =
-                side_of(future.points(), c, f64::INFINITY).is_some_and(|f| f.sign != now.sign);
+            let switched = side_of(future, c, f64::INFINITY).is_some_and(|f| f.sign != now.sign);
             if switched {
                 let back = (now.arc - r - margin - self.link_lengths_max).max(0.0);
                 tip_at_most = tip_at_most.min(back);
@@ -1388,7 +1403,7 @@ fn switches_sides(
     near: f64,
 ) -> bool {
     let beside = |p: &ArcLengthPath, c: Vec2, r: f64| {
-        side_of(p.points(), c, f64::INFINITY)
+        side_of(p, c, f64::INFINITY)
             .filter(|s| s.distance - r <= near && s.arc > 0.0 && s.arc < p.length())
     };
     obstacles.iter().any(|o| {
@@ -1410,32 +1425,15 @@ struct SideOf {
     distance: f64,
 }
 
-fn side_of(points: &[Vec2], c: Vec2, reach: f64) -> Option<SideOf> {
-    let mut best: Option<SideOf> = None;
-    let mut arc = 0.0;
-    for w in points.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let d = b - a;
-        let len = d.norm();
-        if len > 0.0 {
-            let f = ((c - a).dot(&d) / (len * len)).clamp(0.0, 1.0);
-            let q = a + d * f;
-            let distance = (c - q).norm();
-            if best.is_none_or(|b| distance < b.distance) {
-                let cross = crate::geometry::cross(d, c - a);
-                best = Some(SideOf {
-                    sign: if cross >= 0.0 { 1.0 } else { -1.0 },
-                    arc: arc + f * len,
-                    distance,
-                });
-            }
-        }
-        arc += len;
-        if arc > reach {
-            break;
-        }
-    }
-    best
+fn side_of(path: &ArcLengthPath, c: Vec2, reach: f64) -> Option<SideOf> {
+    let nearest = path.nearest(c, reach)?;
+    let (a, b) = nearest.segment;
+    let cross = crate::geometry::cross(b - a, c - a);
+    Some(SideOf {
+        sign: if cross >= 0.0 { 1.0 } else { -1.0 },
+        arc: nearest.arc,
+        distance: nearest.distance,
+    })
 }
 
 #[cfg(test)]
