@@ -241,6 +241,19 @@ fn jittery_switch_polygons_retreats_without_turning_back() {
     assert_eq!(s.below_safety_steps, 0);
 }
 
+/// Regression from `gtvp stress --seed 5` (stress_l_shapes_5_53): a side
+/// switch predicted in a short window about 3 s ahead fell between the
+/// look-ahead's instants at the next tick (offsets from now), the body
+/// deployed on near the end of the run and retreated too late: 9.4 mm at
+/// t = 58.33 s. The look-ahead's instants are fixed on the clock.
+#[test]
+fn brief_switch_l_shapes_is_not_lost_between_look_ahead_instants() {
+    let s = run_scene("brief_switch_l_shapes");
+    assert_eq!(s.contact_steps, 0);
+    assert_keeps_safety(&s);
+    assert_eq!(s.below_safety_steps, 0);
+}
+
 /// Regression from `gtvp stress --seed 1` (stress_stars_1_12): during
 /// seconds of guided plans a fresh random corridor each tick went round the
 /// stars on either side at random: 69 side switches in 60 s. The guided

@@ -93,8 +93,52 @@ const LAG_CAP: f64 = 0.01;
 const MAX_HORIZON: f64 = 10.0;
 /// Events for one obstacle closer together than this (s) are one event.
 const EVENT_GAP: f64 = 1.0;
-/// How far ahead the controller plans on the predicted obstacles (s).
-const LOOK_AHEAD: [f64; 10] = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
+/// When the controller plans on the predicted obstacles: every
+/// `NEAR.spacing` seconds of the clock from `NEAR.first` ahead to
+/// `NEAR.until`, then every `FAR.spacing` seconds up to `FAR.until`.
+const LOOK_AHEAD_NEAR: LookAhead = LookAhead {
+    first: 0.5,
+    until: 2.0,
+    spacing: 0.5,
+};
+const LOOK_AHEAD_FAR: LookAhead = LookAhead {
+    first: 2.0,
+    until: 8.0,
+    spacing: 1.0,
+};
+
+/// One stretch of the look-ahead's instants (s).
+struct LookAhead {
+    first: f64,
+    until: f64,
+    spacing: f64,
+}
+
+/// How far ahead of `now` (s) the controller plans, up to `horizon`: at
+/// whole multiples of each stretch's spacing on the clock, not at fixed
+/// offsets from `now`, so that consecutive ticks look at the same instants.
+/// With offsets, a switch predicted in a short window 3 s ahead fell between
+/// the 1 s-spaced instants at the next tick and was forgotten while the body
+/// deployed on (`stress_l_shapes_5_53`: 9.4 mm).
+fn look_ahead_instants(now: f64, horizon: f64) -> Vec<f64> {
+    let mut taus = Vec::new();
+    for stretch in [LOOK_AHEAD_NEAR, LOOK_AHEAD_FAR] {
+        // The first multiple after `first` ahead (and after the last instant taken).
+        let from = taus.last().map_or(stretch.first, |&last| last + 1e-9);
+        let mut k = ((now + from) / stretch.spacing - 1e-9).ceil();
+        loop {
+            let tau = k * stretch.spacing - now;
+            if tau > stretch.until + 1e-9 || tau > horizon {
+                break;
+            }
+            if tau > from - 1e-9 {
+                taus.push(tau);
+            }
+            k += 1.0;
+        }
+    }
+    taus
+}
 /// Planning ahead goes this much beyond a full retreat's time (s): the held
 /// path must be left before the obstacle closes in on it, not only before
 /// the switch.
@@ -1074,7 +1118,7 @@ impl Controller {
     }
 
     /// Plan ahead on the predicted obstacles (with a copy of the planner, so
-    /// its memory is left as it is), at the instants of [`LOOK_AHEAD`] up to
+    /// its memory is left as it is), at the instants of [`look_ahead_instants`] up to
     /// about the time a full retreat takes. The first predicted plan that
     /// passes an obstacle near the body on the other side than the held path
     /// does says how far back the tip must be by then: behind that obstacle,
@@ -1097,13 +1141,14 @@ impl Controller {
         let horizon = needed.min(left);
         // Replanning is a way out only when the plans ahead reach the end of the run.
         outlook.replanning_keeps_clear = left <= needed;
-        if horizon < LOOK_AHEAD[0] {
+        let instants = look_ahead_instants(self.now, horizon);
+        if instants.is_empty() {
             return outlook;
         }
         let floor = self.config.safety_distance + self.buffer();
         let mut fork = self.planner.fork();
         let held = &self.path;
-        for &tau in LOOK_AHEAD.iter().filter(|&&tau| tau <= horizon) {
+        for tau in instants {
             let obstacles: Vec<Obstacle> = problem
                 .obstacles
                 .iter()
@@ -1482,6 +1527,43 @@ mod tests {
         Obstacle {
             name: "probe".into(),
             shape: Shape::Circle { radius }.placed(&Pose2::new(at, 0.0)),
+        }
+    }
+
+    #[test]
+    fn the_look_ahead_instants_are_fixed_on_the_clock() {
+        let at = |now: f64, horizon: f64| -> Vec<f64> {
+            look_ahead_instants(now, horizon)
+                .iter()
+                .map(|tau| ((now + tau) * 1e6).round() / 1e6)
+                .collect()
+        };
+        assert_eq!(
+            at(56.1, 10.0),
+            [57.0, 57.5, 58.0, 59.0, 60.0, 61.0, 62.0, 63.0, 64.0]
+        );
+        // A tick later the same instants, none nearer than half a second.
+        assert_eq!(
+            at(56.2, 10.0),
+            [57.0, 57.5, 58.0, 59.0, 60.0, 61.0, 62.0, 63.0, 64.0]
+        );
+        assert_eq!(at(56.6, 10.0)[..3], [57.5, 58.0, 58.5]);
+        // Cut at the horizon; none when it is shorter than the first.
+        assert_eq!(at(56.1, 3.0), [57.0, 57.5, 58.0, 59.0]);
+        assert!(look_ahead_instants(56.1, 0.5).is_empty());
+        for k in 0..600 {
+            let now = k as f64 / 60.0;
+            let taus = look_ahead_instants(now, 8.0);
+            assert!(taus.windows(2).all(|w| w[1] > w[0] + 0.4));
+            assert!(
+                taus.iter()
+                    .all(|&tau| (0.5 - 1e-9..=8.0 + 1e-9).contains(&tau))
+            );
+            assert!(
+                (8..=10).contains(&taus.len()),
+                "{} instants at {now}",
+                taus.len()
+            );
         }
     }
 
