@@ -125,16 +125,18 @@ fn look_ahead_instants(now: f64, horizon: f64) -> Vec<f64> {
     for stretch in [LOOK_AHEAD_NEAR, LOOK_AHEAD_FAR] {
         // The first multiple after `first` ahead (and after the last instant taken).
         let from = taus.last().map_or(stretch.first, |&last| last + 1e-9);
-        let mut k = ((now + from) / stretch.spacing - 1e-9).ceil();
-        loop {
-            let tau = k * stretch.spacing - now;
+        let first = ((now + from) / stretch.spacing - 1e-9).ceil();
+        // Counted, not stepped until past `until`: on a clock too large
+        // for the spacing to change it, stepping would never get there.
+        let count = ((stretch.until - stretch.first) / stretch.spacing).ceil() as usize + 2;
+        for j in 0..count {
+            let tau = (first + j as f64) * stretch.spacing - now;
             if tau > stretch.until + 1e-9 || tau > horizon {
                 break;
             }
             if tau > from - 1e-9 {
                 taus.push(tau);
             }
-            k += 1.0;
         }
     }
     taus
@@ -1551,6 +1553,9 @@ mod tests {
         // Cut at the horizon; none when it is shorter than the first.
         assert_eq!(at(56.1, 3.0), [57.0, 57.5, 58.0, 59.0]);
         assert!(look_ahead_instants(56.1, 0.5).is_empty());
+        // A clock beyond the spacing's precision (a fuzzed scene) still ends.
+        assert!(look_ahead_instants(1e300, 8.0).len() <= 20);
+        assert!(look_ahead_instants(f64::NAN, 8.0).is_empty());
         for k in 0..600 {
             let now = k as f64 / 60.0;
             let taus = look_ahead_instants(now, 8.0);
