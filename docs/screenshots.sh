@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the README's pictures headless, from recordings of the runs:
 #   docs/five_obstacles.png  five_obstacles at t = 95 s (the path bends round the obstacles)
-#   docs/crossing.png        crossing at t = 42 s (the body retreats from the disc)
+#   docs/crossing.png        crossing at t = 41.5 s (the body retreats from the disc)
 #
 # It installs, where they are missing:
 #   - Debian's mesa-vulkan-drivers and libvulkan1 (lavapipe: a software Vulkan
