@@ -202,6 +202,8 @@ impl ArcLengthPath {
         if self.points.len() < 2 {
             return None;
         }
+        // A NaN reach stops no scan (every `arc > reach` is false): all segments.
+        let reach = if reach.is_nan() { f64::INFINITY } else { reach };
         let last = self.s[1..]
             .partition_point(|&x| x <= reach)
             .min(self.points.len() - 2);
@@ -623,7 +625,7 @@ mod tests {
                     );
                 }
                 let c = from + Vec2::new(0.3 * (k as f64 - 10.0) / 10.0, 0.05 * seed as f64 % 0.4);
-                for reach in [0.0, 0.5 * length, f64::INFINITY] {
+                for reach in [0.0, 0.5 * length, f64::INFINITY, f64::NAN, -1.0] {
                     assert_eq!(
                         path.nearest(c, reach),
                         nearest_by_every_segment(&path, c, reach),
