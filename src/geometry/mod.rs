@@ -10,6 +10,7 @@
 //! points), not an exact offset curve.
 
 pub mod body_clearance;
+pub mod bounds;
 pub mod curve_distance;
 pub mod distance;
 pub mod hull;
@@ -19,6 +20,7 @@ pub mod shape;
 pub mod units;
 
 pub use body_clearance::{body_clearance, body_clearance_below};
+pub use bounds::{bounding_box, point_box_distance};
 pub use curve_distance::curve_distance;
 pub use distance::{
     closest_point, point_segment_distance, point_shape_distance, segment_segment_distance,

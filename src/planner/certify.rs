@@ -16,7 +16,8 @@
 use super::bezier::Bezier;
 use crate::geometry::distance::point_segment_distance_squared;
 use crate::geometry::{
-    Vec2, WorldShape, point_segment_distance, point_shape_distance, segment_shape_distance,
+    Vec2, WorldShape, bounding_box, point_box_distance, point_segment_distance,
+    point_shape_distance, segment_shape_distance,
 };
 
 /// Absolute allowance for rounding in the distance arithmetic (m).
@@ -150,7 +151,7 @@ pub fn certify_all<'a>(
             let (c, r) = shape.bounding_circle();
             let gap = boxes
                 .iter()
-                .map(|(lo, hi)| (c - c.sup(lo).inf(hi)).norm() - r)
+                .map(|&b| point_box_distance(c, b) - r)
                 .fold(f64::INFINITY, f64::min);
             (gap, i)
         })
@@ -224,13 +225,6 @@ fn certify_with(
         upper: search.upper,
         witness: search.witness,
     }
-}
-
-fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
-    points.iter().fold(
-        (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
-        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
-    )
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@
 //! the simulation's measured clearance shows.
 
 use super::SnakeModel;
-use crate::geometry::{Vec2, cross};
+use crate::geometry::{Vec2, bounding_box, cross, point_box_distance};
 use crate::planner::Bezier;
 
 /// A path sampled densely with its cumulative arc length.
@@ -70,19 +70,9 @@ impl ArcLengthPath {
             }
             s.push(acc);
         }
-        let boxes = points
-            .windows(2)
-            .collect::<Vec<_>>()
-            .chunks(RUN)
-            .map(|run| {
-                let mut lo = run[0][0];
-                let mut hi = lo;
-                for w in run {
-                    lo = lo.inf(&w[1]);
-                    hi = hi.sup(&w[1]);
-                }
-                (lo, hi)
-            })
+        let boxes = (0..points.len().saturating_sub(1))
+            .step_by(RUN)
+            .map(|first| bounding_box(&points[first..=(first + RUN).min(points.len() - 1)]))
             .collect();
         Self { points, s, boxes }
     }
@@ -208,12 +198,10 @@ impl ArcLengthPath {
             .partition_point(|&x| x <= reach)
             .min(self.points.len() - 2);
         let runs = last / RUN + 1;
-        let box_distance =
-            |(lo, hi): (Vec2, Vec2)| (lo - c).sup(&(c - hi)).sup(&Vec2::zeros()).norm();
         let segments = |run: usize| run * RUN..((run + 1) * RUN).min(last + 1);
         let (closest, _) = self.boxes[..runs]
             .iter()
-            .map(|&b| box_distance(b))
+            .map(|&b| point_box_distance(c, b))
             .enumerate()
             .fold(
                 (0, f64::INFINITY),
@@ -224,7 +212,7 @@ impl ArcLengthPath {
             .map_or(f64::INFINITY, |b| b.distance);
         let mut best = None;
         for (run, &b) in self.boxes[..runs].iter().enumerate() {
-            if box_distance(b) <= bound + SKIP_SLACK {
+            if point_box_distance(c, b) <= bound + SKIP_SLACK {
                 best = self.nearest_among(c, segments(run), best);
             }
         }

@@ -121,20 +121,22 @@ struct LookAhead {
 /// the 1 s-spaced instants at the next tick and was forgotten while the body
 /// deployed on (`stress_l_shapes_5_53`: 9.4 mm).
 fn look_ahead_instants(now: f64, horizon: f64) -> Vec<f64> {
+    // Rounding allowance on the clock's multiples (s).
+    const SLACK: f64 = 1e-9;
     let mut taus = Vec::new();
     for stretch in [LOOK_AHEAD_NEAR, LOOK_AHEAD_FAR] {
         // The first multiple after `first` ahead (and after the last instant taken).
-        let from = taus.last().map_or(stretch.first, |&last| last + 1e-9);
-        let first = ((now + from) / stretch.spacing - 1e-9).ceil();
+        let from = taus.last().map_or(stretch.first, |&last| last + SLACK);
+        let k0 = ((now + from) / stretch.spacing - SLACK).ceil();
         // Counted, not stepped until past `until`: on a clock too large
         // for the spacing to change it, stepping would never get there.
         let count = ((stretch.until - stretch.first) / stretch.spacing).ceil() as usize + 2;
         for j in 0..count {
-            let tau = (first + j as f64) * stretch.spacing - now;
-            if tau > stretch.until + 1e-9 || tau > horizon {
+            let tau = (k0 + j as f64) * stretch.spacing - now;
+            if tau > stretch.until + SLACK || tau > horizon {
                 break;
             }
-            if tau > from - 1e-9 {
+            if tau > from - SLACK {
                 taus.push(tau);
             }
         }
