@@ -254,6 +254,23 @@ fn brief_switch_l_shapes_is_not_lost_between_look_ahead_instants() {
     assert_eq!(s.below_safety_steps, 0);
 }
 
+/// Regressions from `gtvp stress`: an obstacle closes in on the tip at
+/// 45 mm/s with a side switch foreseen ahead (stress_stars_2_42, seed 2:
+/// at the end of the run; stress_polygons_5_21, seed 5: 5 s ahead).
+/// Retreating for it along the held path drew the last links past the
+/// obstacle (1.2 mm at t = 57.27 s, 5.5 mm at t = 55.72 s). A plan refused
+/// for what is foreseen becomes the path the body retreats along when the
+/// held path's retreat would not keep the distance: 21.3 and 19.4 mm.
+#[test]
+fn closing_obstacles_are_left_along_the_fresh_path() {
+    for name in ["closing_star_at_the_end", "closing_polygon_switch_ahead"] {
+        let s = run_scene(name);
+        assert_eq!(s.contact_steps, 0, "{name}");
+        assert_eq!(s.below_safety_steps, 0, "{name}");
+        assert_keeps_safety(&s);
+    }
+}
+
 /// Regression from `gtvp stress --seed 1` (stress_stars_1_12): during
 /// seconds of guided plans a fresh random corridor each tick went round the
 /// stars on either side at random: 69 side switches in 60 s. The guided
@@ -268,11 +285,15 @@ fn guided_stars_keeps_its_corridor() {
 
 /// Regression from `gtvp stress --seed 2` (stress_blocked_2_38): a wall at
 /// rest 46 mm from the body starts moving onto it at 45 mm/s; retracting
-/// takes 3.5 s. The summary lists the approach once, as unavoidable, with
+/// takes 3.5 s. The summary lists the approach once, as unavoidable (the
+/// forecast at its onset finds no command that keeps the distance), with
 /// the closing speed observed then (the bound had extrapolated the onset's
-/// acceleration to 1055 mm/s), and `--check` fails.
+/// acceleration to 1055 mm/s), and `--check` fails. Retreating along the
+/// fresh plans rather than the held path, the body keeps the distance all
+/// the same (it was touched in 44 steps when it retreated along the held
+/// path, 0.0 mm).
 #[test]
-fn sudden_wall_is_listed_once_as_unavoidable() {
+fn sudden_wall_is_listed_once_as_unavoidable_and_retreated_from_clear() {
     let s = run_scene("sudden_wall");
     assert_eq!(s.unavoidable.len(), 1, "{:?}", s.unavoidable);
     let e = &s.unavoidable[0];
@@ -281,8 +302,8 @@ fn sudden_wall_is_listed_once_as_unavoidable() {
     assert!(e.t > 23.19 && e.t < 24.0, "{e:?}");
     assert!(e.closing_speed > 0.040 && e.closing_speed < 0.070, "{e:?}");
     assert!(e.time_to_safety < e.time_to_retract, "{e:?}");
-    // Every step below the safety distance is during that approach.
-    assert!(s.below_safety_steps > 0);
-    assert_eq!(s.unavoidable_below_safety_steps, s.below_safety_steps);
+    assert_eq!(s.contact_steps, 0);
+    assert_eq!(s.below_safety_steps, 0);
+    assert_keeps_safety(&s);
     assert!(!s.check_failures().is_empty());
 }

@@ -25,7 +25,12 @@
 //! still safe, instead of waiting until the side flips with an obstacle
 //! already on its way back. Near the end of the run, plans ahead that reach
 //! the end and keep the body clear are a way out too (nothing needs a
-//! retreat after the run). When a side switch through the body is foreseen
+//! retreat after the run). A plan refused only for what is foreseen (it is
+//! certified on the obstacles as they are, on the same sides) becomes the
+//! path the body holds or retreats along when retreating along the held
+//! path would come within the safety distance in the forecast and along the
+//! plan would not come closer: a retreat does not follow a path the
+//! obstacles have moved onto. When a side switch through the body is foreseen
 //! and the way out closes, or retracting behind it becomes urgent, the
 //! retreat is committed: no plan is adopted until the tip is behind the
 //! switch. Before that, the tip deploys only as far as it can get back from
@@ -664,6 +669,8 @@ impl Controller {
                 // was foreseeable by retreating instead.
                 let retreat_checked = !outlook.replanning_keeps_clear;
                 self.adopt(&plan, path, s_tip, jump, retreat_checked);
+            } else if rejection == Some(Rejection::Foreseen) && jump <= self.config.jump_limit {
+                self.refresh_held_path(&plan, path, s_tip, jump);
             }
         }
         let adopted = rejection.is_none();
@@ -888,11 +895,48 @@ impl Controller {
         jump: f64,
         retreat_checked: bool,
     ) {
+        self.take_path(plan, path, s_tip, jump);
+        self.stale = false;
+        self.set_mode(Mode::Deploying, None);
+        self.retreat_was_safe = retreat_checked;
+        if retreat_checked {
+            self.safe_at = self.now;
+        }
+    }
+
+    /// A plan refused only for what is foreseen is still certified on the
+    /// obstacles as they are, clear of the body, followable and on the held
+    /// path's sides (no jump). When retreating along the held path would
+    /// come within the safety distance (plus the buffer) in the forecast,
+    /// and retreating along the plan would come no closer, the plan becomes
+    /// the held path: the body holds or retreats along it instead of along
+    /// a path the obstacles have moved onto since it was planned. (Ties go
+    /// to the plan: against a wall closing faster than the body retracts
+    /// both forecasts bottom out at contact, and only the fresh path moves
+    /// away with the wall.) Retreating along the stale path drew the last
+    /// links back past an obstacle closing in on them (stress_stars_2_42:
+    /// 1.2 mm, stress_polygons_5_21: 5.5 mm; sudden_wall: touched in 44
+    /// steps); along the fresh path they keep 21.3, 19.4 and 23.6 mm.
+    /// Refreshed whatever the forecasts, the held path also moved where
+    /// holding was safe, and six other scenes of `gtvp stress --seed 2`
+    /// came within 6.5 to 14.3 mm.
+    fn refresh_held_path(&mut self, plan: &Plan, path: ArcLengthPath, s_tip: f64, jump: f64) {
+        let floor = self.config.safety_distance + self.buffer();
+        let held = self.foresee(&self.path, self.s_tip, (0.0, 0.0), f64::NEG_INFINITY);
+        if held.0 >= floor {
+            return;
+        }
+        let fresh = self.foresee(&path, s_tip, (0.0, 0.0), f64::NEG_INFINITY);
+        if fresh.0 >= held.0 {
+            self.take_path(plan, path, s_tip, jump);
+        }
+    }
+
+    /// The body moves onto `path` (tip at `s_tip`), blended over [`BLEND`].
+    fn take_path(&mut self, plan: &Plan, path: ArcLengthPath, s_tip: f64, jump: f64) {
         self.pieces = plan.pieces.clone();
         self.path = path;
         self.s_tip = s_tip;
-        self.stale = false;
-        self.set_mode(Mode::Deploying, None);
         self.path_changed = true;
         // Move onto the new path over BLEND seconds (longer for a larger
         // move, at the same pace) instead of in one step.
@@ -904,10 +948,6 @@ impl Controller {
                 left: total,
                 total,
             });
-        }
-        self.retreat_was_safe = retreat_checked;
-        if retreat_checked {
-            self.safe_at = self.now;
         }
     }
 
