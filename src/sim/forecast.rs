@@ -6,10 +6,14 @@
 //! heading of the first vertex about it) at least [`SPACING`] apart, and
 //! estimates from the last three velocity, acceleration and angular
 //! velocity by finite differences. A shape τ seconds ahead is the last
-//! observed one turned by ω τ about its reference point and moved by
-//! v τ + a τ² / 2: exact for translating, rotating and uniformly accelerating
-//! obstacles, and for circling or oscillating ones within the third-order
-//! term over the horizon (the controller decides again every replan).
+//! observed one turned by ω τ about its reference point and moved along a
+//! heading that turns at a constant rate (the acceleration's part normal to
+//! the velocity over the speed) at a speed that changes at a constant rate
+//! (its part along the velocity): exact for translating, rotating and
+//! circling obstacles and for those accelerating uniformly along a line,
+//! within the third-order term for other motions, oscillating or curved
+//! (the controller decides again every replan). Below [`MIN_TURNING_SPEED`] the
+//! heading is not defined and the shift is v τ + a τ² / 2.
 //!
 //! `Prediction::Laws` reads the scene's motion laws instead: an oracle to
 //! compare against (`--predict laws`), not what a robot could do.
@@ -21,6 +25,9 @@ use crate::scene::Scene;
 
 /// Observations used for the estimates are at least this far apart (s).
 pub const SPACING: f64 = 0.05;
+/// Below this speed (m/s) an obstacle's heading is not defined well enough
+/// to turn: it is predicted by v τ + a τ² / 2.
+const MIN_TURNING_SPEED: f64 = 1e-3;
 
 /// How the controller predicts obstacles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
@@ -71,6 +78,9 @@ struct Track {
     velocity: Vec2,
     acceleration: Vec2,
     omega: f64,
+    /// When the velocity and acceleration were estimated (the newest
+    /// observation in `history`, up to [`SPACING`] before `t`).
+    estimated_at: f64,
     /// Largest distance of the shape from its reference point (m).
     reach: f64,
 }
@@ -139,6 +149,7 @@ impl Forecast {
                                 velocity: Vec2::zeros(),
                                 acceleration: Vec2::zeros(),
                                 omega: 0.0,
+                                estimated_at: t,
                                 reach,
                             }
                         })
@@ -174,7 +185,10 @@ impl Forecast {
     pub fn speed_bound(&self, i: usize, horizon: f64) -> f64 {
         match &self.0 {
             Source::Observed { tracks } => tracks.get(i).map_or(0.0, |tr| {
-                tr.velocity.norm() + tr.acceleration.norm() * horizon + tr.omega.abs() * tr.reach
+                let age = (tr.t - tr.estimated_at).max(0.0);
+                tr.velocity.norm()
+                    + tr.acceleration.norm() * (age + horizon)
+                    + tr.omega.abs() * tr.reach
             }),
             Source::Laws { scene, t } => scene.obstacles.get(i).map_or(0.0, |o| {
                 // Largest displacement over 0.1 s steps of the horizon.
@@ -235,23 +249,75 @@ impl Track {
         match h.len() {
             2 => {
                 (self.velocity, self.omega) = rate(&h[0], &h[1]);
+                self.estimated_at = h[1].t;
             }
             3 => {
                 let (v1, _) = rate(&h[0], &h[1]);
                 let (v2, w2) = rate(&h[1], &h[2]);
-                let mid = 0.5 * (h[2].t - h[0].t);
-                self.acceleration = (v2 - v1) / mid;
-                // The velocity at the latest observation.
-                self.velocity = v2 + self.acceleration * (0.5 * (h[2].t - h[1].t));
+                let (before, after) = (h[1].t - h[0].t, h[2].t - h[1].t);
+                // Velocity and acceleration at the middle observation, by
+                // central differences (second order). Carried to the newest
+                // one, the acceleration's direction lagged a circling
+                // obstacle's turn, which read as a tangential acceleration:
+                // 3.6 mm off a 0.2 m circle 6 s ahead.
+                self.acceleration = (v2 - v1) / (0.5 * (before + after));
+                self.velocity = (v1 * after + v2 * before) / (before + after);
+                self.estimated_at = h[1].t;
                 self.omega = w2;
             }
             _ => {}
         }
     }
 
+    /// How far the reference point moves in `tau` seconds: along a heading
+    /// that turns at the rate the acceleration's normal part gives
+    /// (a_n / |v|), at a speed that changes by its tangential part a_t
+    /// (constant turn rate and tangential acceleration). Exact for
+    /// translating, circling and accelerating uniformly along a line; it
+    /// agrees with v τ + a τ² / 2 to the second order (which was exact for
+    /// any uniform acceleration, a thrown body's too, and no family has one). The plain
+    /// quadratic sent a circling obstacle off along the tangent: a 178 mm
+    /// circle at 0.254 rad/s was predicted 105 mm outside it 6 s ahead,
+    /// across the start-end line, and the body retreated for side switches
+    /// that never came (stress_random_polygons_2_454).
+    fn shift(&self, tau: f64) -> Vec2 {
+        let speed = self.velocity.norm();
+        if speed < MIN_TURNING_SPEED {
+            return self.velocity * tau + self.acceleration * (0.5 * tau * tau);
+        }
+        let along = self.velocity / speed;
+        let normal = Vec2::new(-along.y, along.x);
+        let tangential = self.acceleration.dot(&along);
+        let turn = self.acceleration.dot(&normal) / speed;
+        let x = turn * tau;
+        // ∫0^τ (speed + a_t u) (cos w u, sin w u) du, w = turn, in (along, normal).
+        let (i0, i1) = if x.abs() < 1e-3 {
+            (
+                Vec2::new(tau * (1.0 - x * x / 6.0), 0.5 * tau * x),
+                Vec2::new(0.5 * tau * tau * (1.0 - x * x / 4.0), tau * tau * x / 3.0),
+            )
+        } else {
+            let (sin, cos) = x.sin_cos();
+            let w = turn;
+            (
+                Vec2::new(sin / w, (1.0 - cos) / w),
+                Vec2::new(
+                    tau * sin / w + (cos - 1.0) / (w * w),
+                    -tau * cos / w + sin / (w * w),
+                ),
+            )
+        };
+        let d = i0 * speed + i1 * tangential;
+        along * d.x + normal * d.y
+    }
+
     fn predict(&self, tau: f64) -> WorldShape {
         let (reference, _, _) = reference_and_heading(&self.shape);
-        let shift = self.velocity * tau + self.acceleration * (0.5 * tau * tau);
+        // The estimates hold at `estimated_at`: the way on from the last
+        // shape starts that much later along the predicted track (a circling
+        // obstacle's heading has turned by ω times it).
+        let age = (self.t - self.estimated_at).max(0.0);
+        let shift = self.shift(age + tau) - self.shift(age);
         let turn = Pose2::new(Vec2::zeros(), self.omega * tau);
         let moved = |p: Vec2| reference + shift + turn.transform(p - reference);
         match &self.shape {
@@ -311,34 +377,56 @@ mod tests {
         assert!(f.speed_bound(0, 2.0) >= 0.036);
     }
 
-    #[test]
-    fn a_circling_obstacle_is_predicted_within_the_third_order_term() {
-        // Radius 0.2 m at 0.05 m/s: the jerk is v^3 / R^2 = 3.1e-3 m/s^3.
-        let at = |t: f64| {
-            let a = 0.25 * t;
-            Obstacle {
-                name: "c".into(),
-                shape: WorldShape::Circle {
-                    center: Vec2::new(0.2 * a.cos(), 0.2 * a.sin()),
-                    radius: 0.1,
-                },
-            }
-        };
+    /// Observe `at` every 1/60 s for a second; the centre predicted
+    /// `tau` seconds after the last observation against the truth.
+    fn centre_error(at: impl Fn(f64) -> Obstacle, tau: f64) -> f64 {
         let mut f = Forecast(Source::Observed { tracks: vec![] });
         for k in 0..=60 {
             f.observe(k as f64 / 60.0, &[at(k as f64 / 60.0)]);
         }
-        let Some(WorldShape::Circle { center, .. }) = f.shape_at(0, 1.0) else {
+        let Some(WorldShape::Circle { center, .. }) = f.shape_at(0, tau) else {
             panic!("a circle")
         };
-        let WorldShape::Circle { center: truth, .. } = at(2.0).shape else {
+        let WorldShape::Circle { center: truth, .. } = at(1.0 + tau).shape else {
             panic!("a circle")
         };
-        // v^3/R^2 tau^3 / 6 = 0.5 mm, and the finite differences add a little.
-        assert!(
-            (center - truth).norm() < 1.5e-3,
-            "{}",
-            (center - truth).norm()
-        );
+        (center - truth).norm()
+    }
+
+    fn disc(center: Vec2) -> Obstacle {
+        Obstacle {
+            name: "c".into(),
+            shape: WorldShape::Circle {
+                center,
+                radius: 0.1,
+            },
+        }
+    }
+
+    #[test]
+    fn a_circling_obstacle_stays_on_its_circle_seconds_ahead() {
+        // Radius 0.2 m at 0.25 rad/s (stress_random_polygons_2_454 circles
+        // 0.178 m at 0.254 rad/s). 6 s ahead is 1.5 rad round: v τ + a τ²/2
+        // would be R (ω τ)³ / 6 = 112 mm off the circle.
+        let circling = |t: f64| {
+            let a = 0.25 * t;
+            disc(Vec2::new(0.2 * a.cos(), 0.2 * a.sin()))
+        };
+        for tau in [1.0, 3.0, 6.0] {
+            let e = centre_error(circling, tau);
+            assert!(e < 1e-3, "{tau} s ahead: {e}");
+        }
+    }
+
+    #[test]
+    fn an_obstacle_oscillating_along_a_line_is_predicted_along_it() {
+        // 0.15 m amplitude at 0.3 rad/s along (0.6, 0.8): the heading does
+        // not turn, the speed changes; the third-order term stays.
+        let oscillating = |t: f64| disc(Vec2::new(0.6, 0.8) * (0.15 * (0.3 * t).sin()));
+        let e = centre_error(oscillating, 2.0);
+        // (0.15 * 0.3^3) * 2^3 / 6 = 5.4 mm at most for the jerk.
+        assert!(e < 6e-3, "{e}");
+        let accelerating = |t: f64| disc(Vec2::new(0.6, -0.8) * (0.1 * t + 0.02 * t * t));
+        assert!(centre_error(accelerating, 3.0) < 1e-6);
     }
 }
