@@ -454,6 +454,12 @@ impl FollowTheLeader {
         Ok(())
     }
 
+    /// The stretch of the feed ray behind x_start that a body of `length`
+    /// can occupy: from x_start - d length to x_start.
+    pub fn feed_ray(&self, length: f64) -> (Vec2, Vec2) {
+        (self.start - self.direction * length, self.start)
+    }
+
     /// The point on the ray behind x_start (x_start - d sigma, sigma >= 0) at distance `chord` from `from`.
     fn behind_start(&self, from: Vec2, chord: f64) -> Vec2 {
         let e = self.start - from;

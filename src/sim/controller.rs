@@ -1440,6 +1440,7 @@ impl Controller {
         // A true minimum (floor -inf) still needs the obstacles near the safety distance.
         let slack =
             self.link_radius + self.link_lengths_max + floor.max(self.config.safety_distance);
+        let feed = self.mapping.feed_ray(self.body_length);
         (0..self.forecast.len())
             .filter(|&i| {
                 let Some(shape) = self.forecast.shape_at(i, 0.0) else {
@@ -1456,9 +1457,9 @@ impl Controller {
                         break;
                     }
                 }
-                if let Some(first) = pts.first() {
-                    near = near.min((c - first).norm());
-                }
+                // The links fed in so far lie on the feed ray behind x_start.
+                let (behind, start) = feed;
+                near = near.min(point_segment_distance(c, behind, start));
                 near - r - travel < slack
             })
             .collect()
@@ -1653,6 +1654,47 @@ mod tests {
         let (_, mut c) = deployed_for(3.0);
         c.rejection = Some(Rejection::Jump);
         assert_eq!(c.reactive_mode(&[]), Mode::Retreating);
+    }
+
+    #[test]
+    fn a_retreat_moves_to_the_fresh_plan_only_when_the_held_path_is_blocked_and_the_feed_counts() {
+        let (setup, mut c) = deployed_for(3.0);
+        let t = 3.0;
+        let fresh_plan = |c: &mut Controller, obstacles: Vec<Obstacle>| {
+            let problem = PlanningProblem {
+                obstacles,
+                ..setup.scene.problem_at(t)
+            };
+            let plan = c.planner.plan(&problem, 0.0);
+            assert!(plan.is_feasible(), "{:?}", plan.status);
+            let path = ArcLengthPath::from_pieces(&plan.pieces);
+            (plan, path)
+        };
+        // Nothing near the body: the held path stays, whatever is offered.
+        let held = c.path.points().to_vec();
+        c.forecast.observe(t, &[]);
+        let (plan, path) = fresh_plan(&mut c, vec![]);
+        let s_tip = c.tip_on(&path);
+        c.refresh_held_path(&plan, path, s_tip, 0.0);
+        assert_eq!(c.path.points(), held.as_slice());
+        // Beside the links fed in so far (behind x_start) a disc counts too.
+        let behind = disc_near(&c, 1, 0.005, 0.05);
+        c.forecast.observe(t, &[behind]);
+        let retreat = c.foresee(&c.path, c.s_tip, (0.0, 0.0), f64::NEG_INFINITY);
+        assert!(retreat.0 < 0.006, "{retreat:?}");
+        // A disc sits on the held path 5 mm from the body's last link: its
+        // retreat is within the safety distance, the plan round the disc is not.
+        let tip = c.targets.realized.len() - 1;
+        let node = c.targets.realized[tip - 1];
+        let disc = disc_near(&c, tip - 1, 0.005, 0.05);
+        c.forecast.observe(t, std::slice::from_ref(&disc));
+        let (plan, path) = fresh_plan(&mut c, vec![disc.clone()]);
+        let fresh = path.points().to_vec();
+        let s_tip = c.tip_on(&path);
+        c.refresh_held_path(&plan, path, s_tip, 0.0);
+        assert_eq!(c.path.points(), fresh.as_slice());
+        assert!(c.foresee(&c.path, c.s_tip, (0.0, 0.0), f64::NEG_INFINITY).0 >= 0.015);
+        assert!(body_clearance(&[node, node], [&disc.shape], 0.0) < 0.1);
     }
 
     #[test]
