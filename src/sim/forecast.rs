@@ -290,7 +290,7 @@ impl Track {
         let tangential = self.acceleration.dot(&along);
         let turn = self.acceleration.dot(&normal) / speed;
         let x = turn * tau;
-        // ∫0^τ (speed + a_t u) (cos w u, sin w u) du, w = turn, in (along, normal).
+        // ∫0^τ (speed + a_t u) (cos(turn u), sin(turn u)) du, in (along, normal).
         let (i0, i1) = if x.abs() < 1e-3 {
             (
                 Vec2::new(tau * (1.0 - x * x / 6.0), 0.5 * tau * x),
@@ -298,12 +298,12 @@ impl Track {
             )
         } else {
             let (sin, cos) = x.sin_cos();
-            let w = turn;
+            let w2 = turn * turn;
             (
-                Vec2::new(sin / w, (1.0 - cos) / w),
+                Vec2::new(sin / turn, (1.0 - cos) / turn),
                 Vec2::new(
-                    tau * sin / w + (cos - 1.0) / (w * w),
-                    -tau * cos / w + sin / (w * w),
+                    tau * sin / turn + (cos - 1.0) / w2,
+                    -tau * cos / turn + sin / w2,
                 ),
             )
         };
