@@ -8,7 +8,7 @@ mod common;
 use std::collections::HashMap;
 
 use common::{assert_certified_and_checked, end_tangents, samples, scene_and_planner};
-use gtvp::geometry::{Vec2, cross};
+use gtvp::geometry::{Vec2, cross, curve_distance};
 use gtvp::planner::{PathPlanner, PlanStatus, Side};
 
 fn signed_curvature(d1: Vec2, d2: Vec2) -> f64 {
@@ -101,11 +101,12 @@ fn thousand_and_one_plans_are_certified_g2_short_and_steady() {
             && let Some(prev) = &previous
         {
             let h = hausdorff(&now, prev);
-            // The planner's own report agrees with this brute-force one.
-            let reported = plan.metrics.change_from_previous.expect("a previous plan");
+            // The pruned distance that ranks the planner's candidates and the
+            // comparison's change column agrees with this brute-force one.
+            let pruned = curve_distance(&now, prev);
             assert!(
-                (reported - h).abs() < 1e-3,
-                "{what}: reported change {reported} vs {h}"
+                (pruned - h).abs() < 1e-9,
+                "{what}: pruned change {pruned} vs {h}"
             );
             changes.push(h);
         }

@@ -207,7 +207,7 @@ struct Stage<'a> {
 
 /// The GTVP planner. Keeps, between calls to [`GtvpPlanner::plan`], each
 /// obstacle's side and scale coefficient (so consecutive plans do not jump)
-/// and the previous curve (to report the change and rank candidates).
+/// and the previous curve (to rank the side search's candidates by their change from it).
 #[derive(Debug, Clone)]
 pub struct GtvpPlanner {
     params: PlannerParams,
@@ -746,10 +746,9 @@ impl GtvpPlanner {
             let skip = usize::from(!samples.is_empty()) * CHANGE_STRIDE;
             samples.extend(pts.iter().skip(skip).step_by(CHANGE_STRIDE));
         }
-        let change_from_previous = self
-            .previous
-            .as_ref()
-            .map(|prev| curve_distance(&samples, prev));
+        // Kept to rank the side search's candidates at the next plan. The
+        // change itself is not measured here, as for every planner: it would
+        // count as plan time; the comparison measures it for all alike.
         self.previous = Some(samples);
         Plan {
             status,
@@ -765,7 +764,6 @@ impl GtvpPlanner {
                 certified_clearance,
                 min_radius,
                 continuity,
-                change_from_previous,
             },
             infeasible: None,
         }

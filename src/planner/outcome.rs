@@ -116,8 +116,6 @@ pub struct Metrics {
     /// Smallest radius of curvature at the sample points (m).
     pub min_radius: f64,
     pub continuity: Continuity,
-    /// Largest distance between this curve and the previous plan's (m), when there was one.
-    pub change_from_previous: Option<f64>,
 }
 
 /// One plan: the path as Bezier pieces, and its explanation.
@@ -168,7 +166,6 @@ impl Plan {
                 certified_clearance: clearance,
                 min_radius: 0.0,
                 continuity: Continuity::G0,
-                change_from_previous: None,
             },
             infeasible: Some(why),
         }

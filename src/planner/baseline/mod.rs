@@ -331,10 +331,6 @@ fn finish(problem: &PlanningProblem, margin: f64, found: Result<Vec<Vec2>, Infea
             } else {
                 Continuity::G2
             },
-            // Not measured here: between random paths it costs more
-            // than the search, and would count as plan time. The
-            // comparison measures it for every planner alike.
-            change_from_previous: None,
         },
         infeasible: None,
     }
