@@ -17,7 +17,22 @@ pub fn bounding_box(points: &[Vec2]) -> (Vec2, Vec2) {
 /// Distance from `p` to the box (0 inside): a lower bound of its distance
 /// to anything the box holds.
 pub fn point_box_distance(p: Vec2, (lo, hi): (Vec2, Vec2)) -> f64 {
-    (p - p.sup(&lo).inf(&hi)).norm()
+    point_box_distance_squared(p, (lo, hi)).sqrt()
+}
+
+/// The square of [`point_box_distance`].
+#[inline]
+pub fn point_box_distance_squared(p: Vec2, (lo, hi): (Vec2, Vec2)) -> f64 {
+    (p - p.sup(&lo).inf(&hi)).norm_squared()
+}
+
+/// Squared distance between two boxes (0 when they overlap): a lower bound
+/// of the squared distance between anything the one holds and anything the
+/// other holds.
+#[inline]
+pub fn box_box_distance_squared((lo1, hi1): (Vec2, Vec2), (lo2, hi2): (Vec2, Vec2)) -> f64 {
+    let gap = (lo2 - hi1).sup(&(lo1 - hi2)).sup(&Vec2::zeros());
+    gap.norm_squared()
 }
 
 #[cfg(test)]

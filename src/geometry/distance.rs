@@ -5,6 +5,7 @@
 //! [`segment_shape_distance`]; tests check it against an independent
 //! dense-sampling computation.
 
+use super::bounds::{box_box_distance_squared, point_box_distance_squared};
 use super::{Vec2, WorldShape, cross};
 
 /// Squared distance from `p` to the segment `ab`.
@@ -63,32 +64,20 @@ pub fn segment_segment_distance(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f64 {
     segment_segment_distance_squared(a, b, c, d).sqrt()
 }
 
-/// An upper bound of the distance from any interior point to the boundary:
-/// the larger side of the bounding box.
-#[inline]
-fn polygon_extent(vertices: &[Vec2]) -> f64 {
-    let (lo, hi) = vertices.iter().fold(
-        (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
-        |(lo, hi), v| (lo.inf(v), hi.sup(v)),
-    );
-    (hi - lo).max()
-}
-
 /// Distance from `p` to a shape (0 inside).
 pub fn point_shape_distance(p: Vec2, shape: &WorldShape) -> f64 {
     match shape {
         WorldShape::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
         WorldShape::Polygon { vertices, .. } => {
-            let n = vertices.len();
-            let d = (0..n)
-                .map(|i| point_segment_distance_squared(p, vertices[i], vertices[(i + 1) % n]))
-                .fold(f64::INFINITY, f64::min)
-                .sqrt();
-            // Inside needs testing only when p is no farther than the polygon's extent.
-            if d <= polygon_extent(vertices) && super::shape::point_in_polygon(p, vertices) {
-                return 0.0;
+            let mut best = f64::INFINITY;
+            let mut inside = false;
+            for (c, d) in edges(vertices) {
+                inside ^= crosses_ray(p, c, d);
+                if point_box_distance_squared(p, (c.inf(&d), c.sup(&d))) < best {
+                    best = best.min(point_segment_distance_squared(p, c, d));
+                }
             }
-            d
+            if inside { 0.0 } else { best.sqrt() }
         }
     }
 }
@@ -100,24 +89,44 @@ pub fn segment_shape_distance(a: Vec2, b: Vec2, shape: &WorldShape) -> f64 {
             (point_segment_distance(*center, a, b) - radius).max(0.0)
         }
         WorldShape::Polygon { vertices, .. } => {
-            let n = vertices.len();
+            let chord = (a.inf(&b), a.sup(&b));
             let mut best = f64::INFINITY;
-            for i in 0..n {
-                let d = segment_segment_distance_squared(a, b, vertices[i], vertices[(i + 1) % n]);
-                if d == 0.0 {
-                    return 0.0;
+            let mut inside = false;
+            for (c, d) in edges(vertices) {
+                inside ^= crosses_ray(a, c, d);
+                // An edge whose box is no nearer than the nearest edge so far
+                // cannot be nearer (a crossing edge's box overlaps: gap 0).
+                if box_box_distance_squared(chord, (c.inf(&d), c.sup(&d))) < best {
+                    let dd = segment_segment_distance_squared(a, b, c, d);
+                    if dd == 0.0 {
+                        return 0.0;
+                    }
+                    best = best.min(dd);
                 }
-                best = best.min(d);
             }
-            let best = best.sqrt();
-            // Crossing no edge, the segment is wholly inside or wholly outside; it
-            // can be inside only when it is no farther from an edge than the polygon's extent.
-            if best <= polygon_extent(vertices) && super::shape::point_in_polygon(a, vertices) {
-                return 0.0;
-            }
-            best
+            // Crossing no edge, the segment is wholly inside or wholly outside.
+            if inside { 0.0 } else { best.sqrt() }
         }
     }
+}
+
+/// The edges of a closed polygon, each from its previous vertex: the order
+/// [`crosses_ray`] counts crossings in, as [`point_in_polygon`](super::shape::point_in_polygon) does.
+#[inline]
+fn edges(vertices: &[Vec2]) -> impl Iterator<Item = (Vec2, Vec2)> + '_ {
+    let last = vertices.last().copied();
+    last.into_iter()
+        .chain(vertices.iter().copied())
+        .zip(vertices.iter().copied())
+}
+
+/// True when the edge from `c` to `d` crosses the ray from `p` towards +x:
+/// one step of the even-odd test, the same arithmetic as
+/// [`point_in_polygon`](super::shape::point_in_polygon).
+#[inline]
+fn crosses_ray(p: Vec2, c: Vec2, d: Vec2) -> bool {
+    let (a, b) = (d, c);
+    (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x
 }
 
 /// Exact distance between two shapes (0 when they overlap or one contains
@@ -226,6 +235,55 @@ mod tests {
                 .abs()
                 < 1e-12
         );
+    }
+
+    /// The box-pruned, fused distances against the plain scan of every edge
+    /// with a separate inside test, on stars and L shapes at random poses
+    /// (points and segments inside, crossing, near and far).
+    #[test]
+    fn pruned_polygon_distances_equal_the_scan_of_every_edge() {
+        use rand::{Rng, SeedableRng, rngs::StdRng};
+        let mut rng = StdRng::seed_from_u64(5);
+        let shapes = [Shape::star(5, 0.3, 0.12), Shape::l_shape(0.2, 0.08)];
+        for case in 0..2000 {
+            let pose = Pose2::new(
+                Vec2::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)),
+                rng.gen_range(-3.0..3.0),
+            );
+            let shape = shapes[case % 2].placed(&pose);
+            let WorldShape::Polygon { vertices, .. } = &shape else {
+                panic!()
+            };
+            let n = vertices.len();
+            let mut point =
+                || pose.translation + Vec2::new(rng.gen_range(-0.4..0.4), rng.gen_range(-0.4..0.4));
+            let (a, b) = (point(), point());
+            let scan = |p: Vec2| {
+                (0..n)
+                    .map(|i| point_segment_distance_squared(p, vertices[i], vertices[(i + 1) % n]))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let inside = super::super::shape::point_in_polygon(a, vertices);
+            let point_reference = if inside { 0.0 } else { scan(a).sqrt() };
+            assert_eq!(
+                point_shape_distance(a, &shape),
+                point_reference,
+                "case {case}"
+            );
+            let segment_reference = {
+                let d = (0..n)
+                    .map(|i| {
+                        segment_segment_distance_squared(a, b, vertices[i], vertices[(i + 1) % n])
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                if d == 0.0 || inside { 0.0 } else { d.sqrt() }
+            };
+            assert_eq!(
+                segment_shape_distance(a, b, &shape),
+                segment_reference,
+                "case {case}"
+            );
+        }
     }
 
     #[test]
