@@ -111,7 +111,7 @@ pub fn segment_shape_distance(a: Vec2, b: Vec2, shape: &WorldShape) -> f64 {
 }
 
 /// The edges of a closed polygon, each from its previous vertex: the order
-/// [`crosses_ray`] counts crossings in, as [`point_in_polygon`](super::shape::point_in_polygon) does.
+/// [`crosses_ray`] counts crossings in, as [`point_in_polygon`](crate::geometry::shape::point_in_polygon) does.
 #[inline]
 fn edges(vertices: &[Vec2]) -> impl Iterator<Item = (Vec2, Vec2)> + '_ {
     let last = vertices.last().copied();
@@ -122,7 +122,7 @@ fn edges(vertices: &[Vec2]) -> impl Iterator<Item = (Vec2, Vec2)> + '_ {
 
 /// True when the edge from `c` to `d` crosses the ray from `p` towards +x:
 /// one step of the even-odd test, the same arithmetic as
-/// [`point_in_polygon`](super::shape::point_in_polygon).
+/// [`point_in_polygon`](crate::geometry::shape::point_in_polygon).
 #[inline]
 fn crosses_ray(p: Vec2, c: Vec2, d: Vec2) -> bool {
     let (a, b) = (d, c);
@@ -263,7 +263,7 @@ mod tests {
                     .map(|i| point_segment_distance_squared(p, vertices[i], vertices[(i + 1) % n]))
                     .fold(f64::INFINITY, f64::min)
             };
-            let inside = super::super::shape::point_in_polygon(a, vertices);
+            let inside = crate::geometry::shape::point_in_polygon(a, vertices);
             let point_reference = if inside { 0.0 } else { scan(a).sqrt() };
             assert_eq!(
                 point_shape_distance(a, &shape),
