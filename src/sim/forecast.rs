@@ -83,6 +83,11 @@ struct Track {
     estimated_at: f64,
     /// Largest distance of the shape from its reference point (m).
     reach: f64,
+    /// The last shape's reference point.
+    reference: Vec2,
+    /// `shift(t - estimated_at)`, where every prediction starts from: the
+    /// same for every τ until the next observation.
+    shift_at_age: Vec2,
 }
 
 /// Predictions of every obstacle.
@@ -151,6 +156,9 @@ impl Forecast {
                                 omega: 0.0,
                                 estimated_at: t,
                                 reach,
+                                reference,
+                                // At rest: no shift at any age.
+                                shift_at_age: Vec2::zeros(),
                             }
                         })
                         .collect();
@@ -185,7 +193,7 @@ impl Forecast {
     pub fn speed_bound(&self, i: usize, horizon: f64) -> f64 {
         match &self.0 {
             Source::Observed { tracks } => tracks.get(i).map_or(0.0, |tr| {
-                let age = (tr.t - tr.estimated_at).max(0.0);
+                let age = tr.age();
                 tr.velocity.norm()
                     + tr.acceleration.norm() * (age + horizon)
                     + tr.omega.abs() * tr.reach
@@ -225,13 +233,26 @@ impl Track {
         self.t = t;
         let (reference, heading, reach) = reference_and_heading(shape);
         self.reach = reach;
-        let latest = Observed {
+        self.reference = reference;
+        self.estimate(Observed {
             t,
             reference,
             heading,
-        };
+        });
+        self.shift_at_age = self.shift(self.age());
+    }
+
+    /// The estimates hold at `estimated_at`, up to [`SPACING`] before the
+    /// last observation.
+    fn age(&self) -> f64 {
+        (self.t - self.estimated_at).max(0.0)
+    }
+
+    /// Take in `latest` when it is [`SPACING`] after the newest observation
+    /// kept, and estimate again from the last three.
+    fn estimate(&mut self, latest: Observed) {
         match self.history.last() {
-            Some(last) if t - last.t < SPACING => return,
+            Some(last) if latest.t - last.t < SPACING => return,
             _ => {}
         }
         self.history.push(latest);
@@ -312,12 +333,11 @@ impl Track {
     }
 
     fn predict(&self, tau: f64) -> WorldShape {
-        let (reference, _, _) = reference_and_heading(&self.shape);
+        let reference = self.reference;
         // The estimates hold at `estimated_at`: the way on from the last
         // shape starts that much later along the predicted track (a circling
         // obstacle's heading has turned by ω times it).
-        let age = (self.t - self.estimated_at).max(0.0);
-        let shift = self.shift(age + tau) - self.shift(age);
+        let shift = self.shift(self.age() + tau) - self.shift_at_age;
         let turn = Pose2::new(Vec2::zeros(), self.omega * tau);
         let moved = |p: Vec2| reference + shift + turn.transform(p - reference);
         match &self.shape {
