@@ -47,7 +47,10 @@
 use std::time::Instant;
 
 use super::forecast::Forecast;
-use crate::geometry::{Vec2, body_clearance, body_clearance_below, point_segment_distance};
+use crate::geometry::{
+    Vec2, body_clearance, body_clearance_below, bounding_box, point_box_distance,
+    point_segment_distance,
+};
 use crate::named::Named;
 use crate::planner::{Bezier, Obstacle, PathPlanner, Plan, PlanStatus, PlanningProblem, shapes};
 use crate::robot::{ArcLengthPath, BodyTargets, FollowTheLeader, SnakeModel};
@@ -81,6 +84,9 @@ const MARGIN_RELAX: f64 = 0.0005;
 /// link length, and 40 ms steps missed the bottom of one
 /// (stress_l_shapes_2_343: 14.9 mm with 40 ms steps, 16.0 mm with 20 ms).
 const PREDICT_STEP: f64 = 0.02;
+/// Allowance (m) for rounding between an obstacle's predicted bounding
+/// circle and its predicted shape.
+const CIRCLE_SLACK: f64 = 1e-9;
 /// The horizon goes on this long past full retraction (s).
 const HORIZON_EXTRA: f64 = 0.3;
 /// What a command must keep over the safety distance in the forecast (m),
@@ -1363,7 +1369,16 @@ impl Controller {
                     (s, body) = self.governed(path, &body, s, wanted, PREDICT_STEP);
                 }
             }
+            let body_box = bounding_box(&body.realized);
             for &i in &relevant {
+                // An obstacle whose circle cannot come nearer than the worst
+                // so far is not placed (the slack covers rounding in placing it).
+                let far = self.forecast.circle_at(i, tau).is_some_and(|(c, r)| {
+                    point_box_distance(c, body_box) - r - self.link_radius - CIRCLE_SLACK >= worst.0
+                });
+                if far {
+                    continue;
+                }
                 let Some(shape) = self.forecast.shape_at(i, tau) else {
                     continue;
                 };

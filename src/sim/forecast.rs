@@ -188,6 +188,22 @@ impl Forecast {
         }
     }
 
+    /// A circle (centre, radius) that holds obstacle `i` as predicted `tau`
+    /// seconds ahead, [`Self::shape_at`]'s shape, without placing the shape:
+    /// the reference point moved as the shape is, and the reach about it.
+    pub fn circle_at(&self, i: usize, tau: f64) -> Option<(Vec2, f64)> {
+        match &self.0 {
+            Source::Observed { tracks } => tracks.get(i).map(|tr| {
+                let shift = tr.shift(tr.age() + tau) - tr.shift_at_age;
+                (tr.reference + shift, tr.reach)
+            }),
+            Source::Laws { scene, t } => scene.obstacles.get(i).map(|o| {
+                let pose = scene.pose_at(o, t + tau);
+                (pose.translation, o.shape.bounding_radius())
+            }),
+        }
+    }
+
     /// An upper bound of how fast any point of obstacle `i` moves over the
     /// next `horizon` seconds, as predicted (m/s).
     pub fn speed_bound(&self, i: usize, horizon: f64) -> f64 {
@@ -395,6 +411,32 @@ mod tests {
             assert!((a - b).norm() < 1e-9, "{a:?} vs {b:?}");
         }
         assert!(f.speed_bound(0, 2.0) >= 0.036);
+    }
+
+    /// The circle the forecasts skip obstacles by holds the shape predicted
+    /// for the same instant, which it never places: a translating, turning
+    /// square observed at irregular instants (so the estimate has an age).
+    #[test]
+    fn the_predicted_circle_holds_the_predicted_shape() {
+        let mut f = Forecast(Source::Observed { tracks: vec![] });
+        for k in 0..=40 {
+            let t = k as f64 / 60.0 + 0.004 * (k % 3) as f64;
+            f.observe(t, &[square_at(t)]);
+            for tau in [0.0, 0.02, 0.5, 3.0, 9.98] {
+                let (c, r) = f.circle_at(0, tau).expect("one obstacle");
+                let Some(WorldShape::Polygon { vertices, .. }) = f.shape_at(0, tau) else {
+                    panic!("a polygon")
+                };
+                assert!(r > 0.14, "reach {r}");
+                for v in vertices {
+                    assert!(
+                        (v - c).norm() <= r + 1e-12,
+                        "tau {tau}: {} > {r}",
+                        (v - c).norm()
+                    );
+                }
+            }
+        }
     }
 
     /// Observe `at` every 1/60 s for a second; the centre predicted
