@@ -1,8 +1,9 @@
 //! The clearance of the snake's body, given as its node chain (joint
 //! centres and tip) with every link a capsule of one radius, to a set of
 //! shapes: exact segment-to-shape distances, skipped where a shape's
-//! bounding circle cannot beat the best so far. The controller judges
-//! commands with it; the comparison places the body with it.
+//! bounding circle cannot beat the best so far (first against the whole
+//! chain's box, then link by link). The controller judges commands with it;
+//! the comparison places the body with it.
 
 use super::bounds::{bounding_box, point_box_distance};
 use super::distance::{point_segment_distance, segment_shape_distance};
