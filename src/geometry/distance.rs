@@ -6,6 +6,7 @@
 //! dense-sampling computation.
 
 use super::bounds::{box_box_distance_squared, point_box_distance_squared};
+use super::shape::{crosses_ray, edges};
 use super::{Vec2, WorldShape, cross};
 
 /// Squared distance from `p` to the segment `ab`.
@@ -108,25 +109,6 @@ pub fn segment_shape_distance(a: Vec2, b: Vec2, shape: &WorldShape) -> f64 {
             if inside { 0.0 } else { best.sqrt() }
         }
     }
-}
-
-/// The edges of a closed polygon, each from its previous vertex: the order
-/// [`crosses_ray`] counts crossings in, as [`point_in_polygon`](crate::geometry::shape::point_in_polygon) does.
-#[inline]
-fn edges(vertices: &[Vec2]) -> impl Iterator<Item = (Vec2, Vec2)> + '_ {
-    let last = vertices.last().copied();
-    last.into_iter()
-        .chain(vertices.iter().copied())
-        .zip(vertices.iter().copied())
-}
-
-/// True when the edge from `c` to `d` crosses the ray from `p` towards +x:
-/// one step of the even-odd test, the same arithmetic as
-/// [`point_in_polygon`](crate::geometry::shape::point_in_polygon).
-#[inline]
-fn crosses_ray(p: Vec2, c: Vec2, d: Vec2) -> bool {
-    let (a, b) = (d, c);
-    (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x
 }
 
 /// Exact distance between two shapes (0 when they overlap or one contains

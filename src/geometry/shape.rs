@@ -251,17 +251,24 @@ pub fn signed_area(vertices: &[Vec2]) -> f64 {
 
 /// Even-odd rule point-in-polygon test.
 pub fn point_in_polygon(p: Vec2, vertices: &[Vec2]) -> bool {
-    let n = vertices.len();
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (vertices[i], vertices[j]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
+    edges(vertices).fold(false, |inside, (c, d)| inside ^ crosses_ray(p, c, d))
+}
+
+/// The edges of a closed polygon, each from its previous vertex (the first
+/// from the last): the order [`point_in_polygon`] counts crossings in.
+#[inline]
+pub(crate) fn edges(vertices: &[Vec2]) -> impl Iterator<Item = (Vec2, Vec2)> + '_ {
+    let last = vertices.last().copied();
+    last.into_iter()
+        .chain(vertices.iter().copied())
+        .zip(vertices.iter().copied())
+}
+
+/// True when the edge from `c` to `d` crosses the ray from `p` towards +x:
+/// one step of the even-odd rule.
+#[inline]
+pub(crate) fn crosses_ray(p: Vec2, c: Vec2, d: Vec2) -> bool {
+    (d.y > p.y) != (c.y > p.y) && p.x < (c.x - d.x) * (p.y - d.y) / (c.y - d.y) + d.x
 }
 
 #[cfg(test)]

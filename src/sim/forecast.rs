@@ -193,10 +193,9 @@ impl Forecast {
     /// the reference point moved as the shape is, and the reach about it.
     pub fn circle_at(&self, i: usize, tau: f64) -> Option<(Vec2, f64)> {
         match &self.0 {
-            Source::Observed { tracks } => tracks.get(i).map(|tr| {
-                let shift = tr.shift(tr.age() + tau) - tr.shift_at_age;
-                (tr.reference + shift, tr.reach)
-            }),
+            Source::Observed { tracks } => tracks
+                .get(i)
+                .map(|tr| (tr.reference + tr.displacement(tau), tr.reach)),
             Source::Laws { scene, t } => scene.obstacles.get(i).map(|o| {
                 let pose = scene.pose_at(o, t + tau);
                 (pose.translation, o.shape.bounding_radius())
@@ -348,12 +347,16 @@ impl Track {
         along * d.x + normal * d.y
     }
 
+    /// How far the reference point moves from the last shape in `tau`
+    /// seconds. The estimates hold at `estimated_at`: the way on from the
+    /// last shape starts that much later along the predicted track (a
+    /// circling obstacle's heading has turned by ω times it).
+    fn displacement(&self, tau: f64) -> Vec2 {
+        self.shift(self.age() + tau) - self.shift_at_age
+    }
+
     fn predict(&self, tau: f64) -> WorldShape {
-        let reference = self.reference;
-        // The estimates hold at `estimated_at`: the way on from the last
-        // shape starts that much later along the predicted track (a circling
-        // obstacle's heading has turned by ω times it).
-        let shift = self.shift(self.age() + tau) - self.shift_at_age;
+        let (reference, shift) = (self.reference, self.displacement(tau));
         let turn = Pose2::new(Vec2::zeros(), self.omega * tau);
         let moved = |p: Vec2| reference + shift + turn.transform(p - reference);
         match &self.shape {
