@@ -2,6 +2,13 @@
 
 use std::process::ExitCode;
 
+// mimalloc rather than glibc's malloc: the Rerun SDK frees on its batcher
+// thread what this thread allocated for every log call, and glibc's arenas
+// serialise those frees behind a lock (a recorded every-step run of
+// five_obstacles spent 18 % of its main thread in malloc and free).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
