@@ -48,6 +48,7 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
     let mut blueprint = String::new();
     let mut blueprint_entities: BTreeMap<String, String> = BTreeMap::new();
     let mut scalars: BTreeMap<String, Vec<(i64, f64)>> = BTreeMap::new();
+    let mut components: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for msg in DecoderApp::decode_lazy(reader) {
         let msg = msg.expect("a valid message");
         let LogMsg::ArrowMsg(store, arrow) = msg else {
@@ -64,6 +65,10 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
         }
         let path = chunk.entity_path().to_string();
         entities.insert(path.clone());
+        components
+            .entry(path.clone())
+            .or_default()
+            .extend(chunk.components().keys().map(|c| c.as_str().to_string()));
         if !path.starts_with("/plots/") {
             continue;
         }
@@ -129,6 +134,31 @@ fn recording_reads_back_with_entities_timeline_and_summary_values() {
     expected.extend((1..=19).map(|i| format!("/plots/clearance/d{i}")));
     for e in &expected {
         assert!(entities.contains(e), "missing {e}; have {entities:?}");
+    }
+    // What stays the same from replan to replan is logged once, in an
+    // entity's first row (record::rows): it must still be there.
+    for (entity, parts) in [
+        (
+            "/world/robot/link1",
+            &["colors", "radii", "lengths", "translations"][..],
+        ),
+        ("/world/robot/key_nodes", &["labels", "radii", "positions"]),
+        ("/world/path", &["colors", "radii", "strips"]),
+        ("/world/obstacles/rectangle", &["colors", "radii", "strips"]),
+        (
+            "/world/obstacles/rectangle/feature_points",
+            &["colors", "radii", "positions"],
+        ),
+        ("/top/robot", &["colors", "radii", "strips"]),
+        ("/top/path", &["colors", "radii", "strips"]),
+    ] {
+        for part in parts {
+            assert!(
+                components[entity].iter().any(|c| c.contains(part)),
+                "{entity} has no {part}: {:?}",
+                components[entity]
+            );
+        }
     }
     // The blueprint's views: the world, Figure 9 and the other plots, the
     // controller's mode as a state lane, the event log.

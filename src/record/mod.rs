@@ -4,16 +4,18 @@
 //! The recorder is an [`Observer`] of the run: it reads each step and changes
 //! nothing, so a run gives the same summary with and without recording.
 //! 3-D entities are in metres (the planar scene at z = 0); plots are in the
-//! scene's units. Geometry is logged at the replan rate; per-step scalars
-//! (clearance per key node, tracking error) are buffered and sent as columns:
-//! at the end for a file, every [`STREAM_BATCH`] of simulated time when a
-//! viewer watches, so its plots grow with the run. The layout the viewer
+//! scene's units. Geometry is logged at the replan rate, into [`rows`] that
+//! go out as one chunk per entity every [`FILE_ROWS`] rows; per-step scalars
+//! (clearance per key node, tracking error) are buffered and sent as columns
+//! at the end. When a viewer watches, both go out every [`STREAM_BATCH`] of
+//! simulated time, so its plots grow with the run. The layout the viewer
 //! opens on is in [`blueprint`].
 //!
 //! Limitations: the URDF itself is not logged (the `sdk` feature of the rerun
 //! crate has no URDF loader); the links are logged as capsules.
 
 mod blueprint;
+mod rows;
 mod top;
 
 use std::path::PathBuf;
@@ -25,6 +27,7 @@ use crate::planner::{Obstacle, ObstacleReport, Plan, PlanMethod, PlanStatus, Pla
 use crate::scene::Scene;
 use crate::sim::controller::{Mode, ReplanReport};
 use crate::sim::run::{Observer, StepView};
+use rows::Rows;
 
 /// Where the recording goes.
 #[derive(Debug, Clone, PartialEq)]
@@ -107,6 +110,8 @@ impl Columns {
 
 pub struct Recorder {
     rec: RecordingStream,
+    /// What the replans logged, not sent yet.
+    rows: Rows,
     top: top::TopView,
     per_metre: f64,
     heights: Vec<f64>,
@@ -136,6 +141,11 @@ pub struct Recorder {
 /// watching viewer (s): the plots grow while the run goes.
 const STREAM_BATCH: f64 = 0.5;
 
+/// Rows a file recording gathers before it sends them (about 100 replans):
+/// the chunks are encoded on the SDK's threads while the run goes on, not
+/// all after it.
+const FILE_ROWS: usize = 4096;
+
 impl Recorder {
     pub fn new(scene: &Scene, sink: &Sink) -> Result<Self, RecordError> {
         let builder = RecordingStreamBuilder::new("gtvp");
@@ -157,6 +167,7 @@ impl Recorder {
                 .map_err(|e| err(format!("cannot connect to {url}"), e))?,
         };
         let mut r = Self {
+            rows: Rows::new(rec.clone()),
             rec,
             top: top::TopView::new(scene),
             per_metre: scene.units.from_si(),
@@ -209,11 +220,10 @@ impl Recorder {
         )?;
         self.top.log_static(&self.rec, scene, &trails)?;
         // The obstacles' frames at t = 0, before the first replan moves them.
-        self.rec.set_duration_secs("sim_time", 0.0);
-        self.rec.set_time_sequence("step", 0);
+        self.rows.at(0.0, 0);
         for o in &scene.obstacles {
             self.top
-                .log_pose(&self.rec, &o.name, &scene.pose_at(o, 0.0))?;
+                .log_pose(&mut self.rows, &o.name, &scene.pose_at(o, 0.0));
         }
         for (i, (o, trail)) in scene.obstacles.iter().zip(&trails).enumerate() {
             let trail: Vec<[f32; 3]> = trail.iter().map(|p| p3(*p, 0.0)).collect();
@@ -246,6 +256,7 @@ impl Recorder {
             return Err(e);
         }
         self.send_series()
+            .and_then(|()| self.rows.finish(&self.rec))
             .map_err(|e| err("cannot finish the recording", e))?;
         self.rec
             .flush_blocking()
@@ -286,7 +297,11 @@ impl Recorder {
         self.buffer_series(v);
         if self.streaming && v.t >= self.sent_until + STREAM_BATCH {
             self.send_series()?;
+            self.rows.send(&self.rec)?;
             self.sent_until = v.t;
+        }
+        if !self.streaming && self.rows.len() >= FILE_ROWS {
+            self.rows.send(&self.rec)?;
         }
         self.log_contacts(v)?;
         self.log_events(v)?;
@@ -296,10 +311,11 @@ impl Recorder {
         self.at(v);
         let obstacles = v.scene.obstacles_at(v.t);
         self.log_plan(v.t, replan)?;
-        self.log_obstacles(&obstacles, &replan.plan)?;
-        self.log_path(v, &replan.plan)?;
-        self.log_robot(v)?;
-        self.log_top(v, &obstacles, &replan.plan)
+        self.log_obstacles(&obstacles, &replan.plan);
+        self.log_path(v, &replan.plan);
+        self.log_robot(v);
+        self.log_top(v, &obstacles, &replan.plan);
+        Ok(())
     }
 
     /// Clearance per key node and tracking error, sent as columns at the end.
@@ -390,12 +406,7 @@ impl Recorder {
     }
 
     /// The top view at a replan step: obstacles, the path, the links.
-    fn log_top(
-        &mut self,
-        v: &StepView<'_>,
-        obstacles: &[Obstacle],
-        plan: &Plan,
-    ) -> rerun::RecordingStreamResult<()> {
+    fn log_top(&mut self, v: &StepView<'_>, obstacles: &[Obstacle], plan: &Plan) {
         let poses: Vec<_> = v
             .scene
             .obstacles
@@ -403,18 +414,19 @@ impl Recorder {
             .map(|o| v.scene.pose_at(o, v.t))
             .collect();
         self.top
-            .log_obstacles(&self.rec, (obstacles, &poses), plan)?;
+            .log_obstacles(&mut self.rows, (obstacles, &poses), plan);
         self.top
-            .log_path(&self.rec, plan, v.controller.pieces(), obstacles)?;
+            .log_path(&mut self.rows, plan, v.controller.pieces(), obstacles);
         let radius = v.world.links.first().map_or(0.0, |l| l.radius);
         self.top
-            .log_robot(&self.rec, &v.measurement.link_axes, radius)
+            .log_robot(&mut self.rows, &v.measurement.link_axes, radius);
     }
 
     /// Log what follows at this step's time.
-    fn at(&self, v: &StepView<'_>) {
+    fn at(&mut self, v: &StepView<'_>) {
         self.rec.set_duration_secs("sim_time", v.t);
         self.rec.set_time_sequence("step", v.step as i64);
+        self.rows.at(v.t, v.step as i64);
     }
 
     /// Contact points and normals while there are contacts (and once more
@@ -473,19 +485,19 @@ impl Recorder {
         self.log_side_changes(t, plan)?;
         // The plotted plan time is on a log scale, with its decades drawn
         // as lines: spikes of milliseconds do not flatten the microseconds.
-        self.rec.log(
+        self.rows.log(
             "plots/plan_time/log10_us",
             &rerun::Scalars::new([replan.plan_time_us.max(1.0).log10()]),
-        )?;
-        self.rec.log(
+        );
+        self.rows.log(
             "plots/plan_time/decades",
             &rerun::Scalars::new([1.0, 2.0, 3.0]),
-        )?;
+        );
         if plan.status != PlanStatus::Infeasible && plan.metrics.min_radius.is_finite() {
-            self.rec.log(
+            self.rows.log(
                 "plots/min_radius",
                 &rerun::Scalars::new([plan.metrics.min_radius * self.per_metre]),
-            )?;
+            );
         }
         let searched = plan.method != PlanMethod::Gtvp || !plan.groups.is_empty();
         if plan.status != PlanStatus::Certified || searched {
@@ -539,11 +551,7 @@ impl Recorder {
 
     /// Obstacles as wireframe prisms at their current poses, with the GTVP
     /// points when the plan has them (a sampling planner's plan does not).
-    fn log_obstacles(
-        &mut self,
-        obstacles: &[Obstacle],
-        plan: &Plan,
-    ) -> rerun::RecordingStreamResult<()> {
+    fn log_obstacles(&mut self, obstacles: &[Obstacle], plan: &Plan) {
         for (i, o) in obstacles.iter().enumerate() {
             let h = self.heights.get(i).copied().unwrap_or(0.1) / 2.0;
             let ring = o.shape.outline(48);
@@ -555,26 +563,20 @@ impl Recorder {
             }
             let path = format!("world/obstacles/{}", o.name);
             let c = colour(i);
-            self.rec.log(
-                path.as_str(),
-                &rerun::LineStrips3D::new(strips)
-                    .with_colors([c])
-                    .with_radii([0.002]),
-            )?;
+            self.rows
+                .log_with(path.as_str(), &rerun::LineStrips3D::new(strips), || {
+                    rerun::LineStrips3D::update_fields()
+                        .with_colors([c])
+                        .with_radii([0.002])
+                });
             if let Some(report) = plan.obstacles.iter().find(|r| r.name == o.name) {
-                self.log_gtvp_points(&path, c, report)?;
+                self.log_gtvp_points(&path, c, report);
             }
         }
-        Ok(())
     }
 
     /// GTVP's E_i, K_i, C and O0 of one obstacle.
-    fn log_gtvp_points(
-        &mut self,
-        path: &str,
-        c: rerun::Color,
-        report: &ObstacleReport,
-    ) -> rerun::RecordingStreamResult<()> {
+    fn log_gtvp_points(&mut self, path: &str, c: rerun::Color, report: &ObstacleReport) {
         let points = [
             ("feature_points", report.feature_points.clone(), 0.006),
             ("amplified_points", report.amplified_points.clone(), 0.008),
@@ -587,18 +589,17 @@ impl Recorder {
         ];
         for (name, v, radius) in points {
             let v: Vec<[f32; 3]> = v.iter().map(|p| p3(*p, 0.0)).collect();
-            self.rec.log(
-                format!("{path}/{name}"),
-                &rerun::Points3D::new(v)
-                    .with_colors([c])
-                    .with_radii([radius]),
-            )?;
+            self.rows
+                .log_with(format!("{path}/{name}"), &rerun::Points3D::new(v), || {
+                    rerun::Points3D::update_fields()
+                        .with_colors([c])
+                        .with_radii([radius])
+                });
         }
-        Ok(())
     }
 
     /// The path the body follows, and the latest plan's control polygon.
-    fn log_path(&mut self, v: &StepView<'_>, plan: &Plan) -> rerun::RecordingStreamResult<()> {
+    fn log_path(&mut self, v: &StepView<'_>, plan: &Plan) {
         let curve: Vec<[f32; 3]> = v
             .controller
             .pieces()
@@ -607,49 +608,59 @@ impl Recorder {
             .chain(v.controller.pieces().last().map(|b| b.eval(1.0)))
             .map(|p| p3(p, 0.0))
             .collect();
-        self.rec.log(
-            "world/path",
-            &rerun::LineStrips3D::new([curve])
-                .with_colors([rerun::Color::from_rgb(230, 30, 30)])
-                .with_radii([0.003]),
-        )?;
+        self.rows
+            .log_with("world/path", &rerun::LineStrips3D::new([curve]), || {
+                rerun::LineStrips3D::update_fields()
+                    .with_colors([rerun::Color::from_rgb(230, 30, 30)])
+                    .with_radii([0.003])
+            });
         let polygon: Vec<[f32; 3]> = plan.control_polygon.iter().map(|p| p3(*p, 0.0)).collect();
-        self.rec.log(
+        self.rows.log_with(
             "world/path/control_points",
-            &rerun::Points3D::new(polygon.clone()).with_radii([0.004]),
-        )?;
-        self.rec.log(
+            &rerun::Points3D::new(polygon.clone()),
+            || rerun::Points3D::update_fields().with_radii([0.004]),
+        );
+        self.rows.log_with(
             "world/path/control_polygon",
-            &rerun::LineStrips3D::new([polygon]).with_radii([0.001]),
-        )
+            &rerun::LineStrips3D::new([polygon]),
+            || rerun::LineStrips3D::update_fields().with_radii([0.001]),
+        );
     }
 
     /// The robot: each link a capsule between its simulated joint centres,
     /// and the key nodes d1..dN+1.
-    fn log_robot(&mut self, v: &StepView<'_>) -> rerun::RecordingStreamResult<()> {
+    fn log_robot(&mut self, v: &StepView<'_>) {
         let m = v.measurement;
         for (link, (a, b)) in v.world.links.iter().zip(&m.link_axes) {
-            self.rec.log(
-                format!("world/robot/{}", link.name),
-                &rerun::Capsules3D::from_endpoints_and_radii(
-                    [p3(*a, 0.0)],
-                    [p3(*b, 0.0)],
-                    [link.radius as f32],
-                )
-                .with_colors([rerun::Color::from_rgb(200, 200, 210)]),
-            )?;
+            let mut capsule = rerun::Capsules3D::from_endpoints_and_radii(
+                [p3(*a, 0.0)],
+                [p3(*b, 0.0)],
+                [link.radius as f32],
+            );
+            let radii = capsule.radii.take();
+            self.rows
+                .log_with(format!("world/robot/{}", link.name), &capsule, || {
+                    rerun::Capsules3D {
+                        radii,
+                        ..rerun::Capsules3D::update_fields()
+                    }
+                    .with_colors([rerun::Color::from_rgb(200, 200, 210)])
+                });
         }
         let mut nodes: Vec<[f32; 3]> = m.link_axes.iter().map(|(a, _)| p3(*a, 0.0)).collect();
         if let Some((_, b)) = m.link_axes.last() {
             nodes.push(p3(*b, 0.0));
         }
-        let labels: Vec<String> = (1..=nodes.len()).map(|i| format!("d{i}")).collect();
-        self.rec.log(
+        let count = nodes.len();
+        self.rows.log_with(
             "world/robot/key_nodes",
-            &rerun::Points3D::new(nodes)
-                .with_labels(labels)
-                .with_radii([0.008]),
-        )
+            &rerun::Points3D::new(nodes),
+            || {
+                rerun::Points3D::update_fields()
+                    .with_labels((1..=count).map(|i| format!("d{i}")))
+                    .with_radii([0.008])
+            },
+        );
     }
 }
 

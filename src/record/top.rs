@@ -17,6 +17,7 @@
 use rerun::RecordingStream;
 
 use super::colour;
+use super::rows::Rows;
 use crate::geometry::{Pose2, Vec2, WorldShape, point_shape_distance};
 use crate::planner::{Obstacle, Plan};
 use crate::scene::Scene;
@@ -143,14 +144,9 @@ impl TopView {
     /// GTVP's points for those that block.
     /// Where an obstacle's frame (its fill and margin) is now. The view
     /// draws y up, (x, -y): a turn by theta is one by -theta there.
-    pub fn log_pose(
-        &self,
-        rec: &RecordingStream,
-        name: &str,
-        pose: &Pose2,
-    ) -> rerun::RecordingStreamResult<()> {
+    pub fn log_pose(&self, rows: &mut Rows, name: &str, pose: &Pose2) {
         let [x, y] = self.p2(pose.translation);
-        rec.log(
+        rows.log(
             format!("top/obstacles/{name}/body"),
             &rerun::Transform3D::from_translation_rotation(
                 [x, y, 0.0],
@@ -159,47 +155,46 @@ impl TopView {
                     rerun::Angle::from_radians(-pose.angle as f32),
                 ),
             ),
-        )
+        );
     }
 
     pub fn log_obstacles(
         &mut self,
-        rec: &RecordingStream,
+        rows: &mut Rows,
         (obstacles, poses): (&[Obstacle], &[Pose2]),
         plan: &Plan,
-    ) -> rerun::RecordingStreamResult<()> {
+    ) {
         for (i, (o, pose)) in obstacles.iter().zip(poses).enumerate() {
             let path = format!("top/obstacles/{}", o.name);
             let c = colour(i);
-            self.log_pose(rec, &o.name, pose)?;
+            self.log_pose(rows, &o.name, pose);
             if self.margin_drawn[i] != Some(plan.margin) {
                 self.margin_drawn[i] = Some(plan.margin);
-                rec.log(
+                rows.log(
                     format!("{path}/body/margin"),
                     &rerun::LineStrips2D::new([self.margin_outline(&self.local[i], plan.margin)])
                         .with_colors([c])
                         .with_radii([rerun::Radius::new_ui_points(0.75)]),
-                )?;
+                );
             }
             let report = plan
                 .obstacles
                 .iter()
                 .find(|r| r.name == o.name && r.blocking);
-            self.log_gtvp_points(rec, &path, c, report)?;
+            self.log_gtvp_points(rows, &path, c, report);
         }
-        Ok(())
     }
 
     /// E_i, O0, C and K, labelled, while the obstacle blocks; cleared when it does not.
     fn log_gtvp_points(
         &self,
-        rec: &RecordingStream,
+        rows: &mut Rows,
         path: &str,
         c: rerun::Color,
         report: Option<&crate::planner::ObstacleReport>,
-    ) -> rerun::RecordingStreamResult<()> {
+    ) {
         let Some(r) = report else {
-            return rec.log(format!("{path}/gtvp"), &rerun::Clear::recursive());
+            return rows.log(format!("{path}/gtvp"), &rerun::Clear::recursive());
         };
         let groups = [
             ("E", &r.feature_points[..], 3.0),
@@ -218,26 +213,25 @@ impl TopView {
                     }
                 })
                 .collect();
-            rec.log(
+            rows.log(
                 format!("{path}/gtvp/{label}"),
                 &rerun::Points2D::new(points.iter().map(|p| self.p2(*p)))
                     .with_labels(labels)
                     .with_colors([c])
                     .with_radii([rerun::Radius::new_ui_points(size)]),
-            )?;
+            );
         }
-        Ok(())
     }
 
     /// The path in short strips coloured by their centre-line clearance
     /// (red at the margin, green at twice it), and the control polygon thin.
     pub fn log_path(
         &self,
-        rec: &RecordingStream,
+        rows: &mut Rows,
         plan: &Plan,
         pieces: &[crate::planner::Bezier],
         obstacles: &[Obstacle],
-    ) -> rerun::RecordingStreamResult<()> {
+    ) {
         let points: Vec<Vec2> = pieces
             .iter()
             .flat_map(|b| (0..PATH_SAMPLES).map(move |j| b.eval(j as f64 / PATH_SAMPLES as f64)))
@@ -251,38 +245,34 @@ impl TopView {
             .windows(2)
             .map(|w| clearance_colour((w[0] + w[1]) / 2.0, obstacles, plan.margin))
             .collect();
-        rec.log(
+        rows.log_with(
             "top/path",
-            &rerun::LineStrips2D::new(strips)
-                .with_colors(colours)
-                .with_radii([rerun::Radius::new_ui_points(2.0)]),
-        )?;
+            &rerun::LineStrips2D::new(strips).with_colors(colours),
+            || rerun::LineStrips2D::update_fields().with_radii([rerun::Radius::new_ui_points(2.0)]),
+        );
         let polygon: Vec<[f32; 2]> = plan.control_polygon.iter().map(|p| self.p2(*p)).collect();
-        rec.log(
+        rows.log_with(
             "top/path/control_polygon",
-            &rerun::LineStrips2D::new([polygon])
-                .with_colors([rerun::Color::from_rgb(120, 120, 120)])
-                .with_radii([rerun::Radius::new_ui_points(0.5)]),
-        )
+            &rerun::LineStrips2D::new([polygon]),
+            || {
+                rerun::LineStrips2D::update_fields()
+                    .with_colors([rerun::Color::from_rgb(120, 120, 120)])
+                    .with_radii([rerun::Radius::new_ui_points(0.5)])
+            },
+        );
     }
 
     /// The simulated links as filled capsules: strips as wide as the links.
-    pub fn log_robot(
-        &self,
-        rec: &RecordingStream,
-        axes: &[(Vec2, Vec2)],
-        radius: f64,
-    ) -> rerun::RecordingStreamResult<()> {
+    pub fn log_robot(&self, rows: &mut Rows, axes: &[(Vec2, Vec2)], radius: f64) {
         let strips: Vec<[[f32; 2]; 2]> = axes
             .iter()
             .map(|(a, b)| [self.p2(*a), self.p2(*b)])
             .collect();
-        rec.log(
-            "top/robot",
-            &rerun::LineStrips2D::new(strips)
+        rows.log_with("top/robot", &rerun::LineStrips2D::new(strips), || {
+            rerun::LineStrips2D::update_fields()
                 .with_colors([rerun::Color::from_rgb(70, 70, 90)])
-                .with_radii([(radius * self.per_metre) as f32]),
-        )
+                .with_radii([(radius * self.per_metre) as f32])
+        });
     }
 
     /// Horizontal scan lines across a polygon (its fill).
