@@ -127,9 +127,22 @@ impl ArcLengthPath {
         if self.points.len() < 2 {
             return None;
         }
-        let mut i = self.segment_at(s);
-        let mut hi = (s, self.interpolate(i, s));
+        let i = self.segment_at(s);
         let skip_to = self.segment_at(s - chord + SKIP_SLACK);
+        self.back_chord_between(i, skip_to, s, from, chord)
+    }
+
+    /// [`Self::back_chord`] with its two segment lookups done:
+    /// `i = segment_at(s)`, `skip_to = segment_at(s - chord + SKIP_SLACK)`.
+    fn back_chord_between(
+        &self,
+        mut i: usize,
+        skip_to: usize,
+        s: f64,
+        from: Vec2,
+        chord: f64,
+    ) -> Option<(f64, Vec2)> {
+        let mut hi = (s, self.interpolate(i, s));
         if skip_to < i {
             hi = (self.s[skip_to + 1], self.points[skip_to + 1]);
             i = skip_to;
@@ -150,19 +163,50 @@ impl ArcLengthPath {
     }
 }
 
+/// [`ArcLengthPath::segment_at`] for arc lengths that never decrease from
+/// call to call: the partition point walks forward from the last one
+/// instead of a binary search each time, and is the same.
+#[derive(Default)]
+struct SegmentWalk {
+    below: usize,
+}
+
+impl SegmentWalk {
+    fn segment_at(&mut self, path: &ArcLengthPath, s: f64) -> usize {
+        let n = path.points.len();
+        while self.below < n && path.s[self.below] <= s {
+            self.below += 1;
+        }
+        self.below.clamp(1, n.max(2) - 1) - 1
+    }
+}
+
 impl ArcLengthPath {
     /// The first point after arc length `s` that is `chord` away from `from`
     /// (searching forwards), with its arc length; `None` when the path's end
     /// is reached first. `from` is the path's point at `s`, as for
     /// [`Self::back_chord`], which lets the walk start a chord's arc length on.
     pub fn forward_chord(&self, s: f64, from: Vec2, chord: f64) -> Option<(f64, Vec2)> {
-        let n = self.points.len();
-        if n < 2 {
+        if self.points.len() < 2 {
             return None;
         }
-        let mut i = self.segment_at(s);
-        let mut lo = (s, self.interpolate(i, s));
+        let i = self.segment_at(s);
         let skip_to = self.segment_at(s + chord - SKIP_SLACK);
+        self.forward_chord_between(i, skip_to, s, from, chord)
+    }
+
+    /// [`Self::forward_chord`] with its two segment lookups done:
+    /// `i = segment_at(s)`, `skip_to = segment_at(s + chord - SKIP_SLACK)`.
+    fn forward_chord_between(
+        &self,
+        mut i: usize,
+        skip_to: usize,
+        s: f64,
+        from: Vec2,
+        chord: f64,
+    ) -> Option<(f64, Vec2)> {
+        let n = self.points.len();
+        let mut lo = (s, self.interpolate(i, s));
         if skip_to > i {
             lo = (self.s[skip_to], self.points[skip_to]);
             i = skip_to;
@@ -430,23 +474,45 @@ impl FollowTheLeader {
             points.push(self.start - self.direction * lead);
             points.extend_from_slice(path.points());
             let extended = ArcLengthPath::from_points(points);
+            // Below this, |cross| / dot is surely within the limit's tangent
+            // and the deflection's atan2 is skipped; the slack is far above
+            // the rounding of tan and atan2, so the verdict is atan2's.
+            let within = if limit < std::f64::consts::FRAC_PI_2 {
+                limit.tan() * (1.0 - 1e-9)
+            } else {
+                f64::INFINITY
+            };
+            // The node, the chord ahead and the chord behind all move
+            // forward with u: their segments are walked to, not searched.
+            let mut walks = [
+                SegmentWalk::default(),
+                SegmentWalk::default(),
+                SegmentWalk::default(),
+            ];
             let mut u = lead - ahead;
             while u <= extended.length() {
-                let node = extended.at(u);
-                let Some((_, next)) = extended.forward_chord(u, node, ahead) else {
+                let i = walks[0].segment_at(&extended, u);
+                let node = extended.interpolate(i, u);
+                let skip_ahead = walks[1].segment_at(&extended, u + ahead - SKIP_SLACK);
+                let Some((_, next)) = extended.forward_chord_between(i, skip_ahead, u, node, ahead)
+                else {
                     break;
                 };
+                let skip_behind = walks[2].segment_at(&extended, u - behind + SKIP_SLACK);
                 let back = extended
-                    .back_chord(u, node, behind)
+                    .back_chord_between(i, skip_behind, u, node, behind)
                     .map_or(self.direction, |(_, p)| node - p);
                 let fore = next - node;
-                let deflection = cross(back, fore).atan2(back.dot(&fore)).abs();
-                if deflection > limit {
-                    return Err(Unfollowable {
-                        arc: u - lead,
-                        deflection,
-                        limit,
-                    });
+                let (c, d) = (cross(back, fore), back.dot(&fore));
+                if !(d > 0.0 && c.abs() < d * within) {
+                    let deflection = c.atan2(d).abs();
+                    if deflection > limit {
+                        return Err(Unfollowable {
+                            arc: u - lead,
+                            deflection,
+                            limit,
+                        });
+                    }
                 }
                 u += FOLLOW_STEP;
             }
@@ -697,6 +763,69 @@ mod tests {
             let t = f.targets(&path, path.length());
             assert_eq!(t.clamped == 0, followable);
         }
+    }
+
+    /// The followability sweep as it was written first: every node found by
+    /// binary searches, every deflection by atan2.
+    fn followable_by_searches(
+        f: &FollowTheLeader,
+        path: &ArcLengthPath,
+    ) -> Result<(), Unfollowable> {
+        let (behind, ahead) = (f.lengths[0], f.lengths[0]);
+        let limit = f
+            .limits
+            .iter()
+            .map(|&(lo, hi)| (-lo).min(hi))
+            .fold(f64::INFINITY, f64::min);
+        let lead = behind + ahead;
+        let mut points = vec![f.start - f.direction * lead];
+        points.extend_from_slice(path.points());
+        let extended = ArcLengthPath::from_points(points);
+        let mut u = lead - ahead;
+        while u <= extended.length() {
+            let node = extended.at(u);
+            let Some((_, next)) = extended.forward_chord(u, node, ahead) else {
+                break;
+            };
+            let back = extended
+                .back_chord(u, node, behind)
+                .map_or(f.direction, |(_, p)| node - p);
+            let fore = next - node;
+            let deflection = cross(back, fore).atan2(back.dot(&fore)).abs();
+            if deflection > limit {
+                return Err(Unfollowable {
+                    arc: u - lead,
+                    deflection,
+                    limit,
+                });
+            }
+            u += FOLLOW_STEP;
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn the_walked_sweep_is_the_searched_one() {
+        let mut refused = 0;
+        for seed in 0..120 {
+            let wiggly = wiggle(seed, 40 + (seed as usize * 13) % 200);
+            let smooth = arc(0.15 + 0.01 * (seed % 30) as f64, 1.0 + 0.02 * seed as f64);
+            for path in [&wiggly, &smooth] {
+                for limit in [0.3, 0.7, 1.2, 1.6, 2.5, 3.2] {
+                    let snake = robot(8, 0.05 + 0.001 * seed as f64, limit);
+                    let f = FollowTheLeader::new(&snake, Vec2::zeros(), Vec2::new(1.0, 0.0));
+                    let walked = f.followable(path);
+                    assert_eq!(
+                        walked,
+                        followable_by_searches(&f, path),
+                        "seed {seed}, limit {limit}"
+                    );
+                    refused += usize::from(walked.is_err());
+                }
+            }
+        }
+        // Both verdicts are exercised, the refusals at their arcs.
+        assert!(refused > 200 && refused < 1300, "{refused} refused of 1440");
     }
 
     #[test]
