@@ -12,6 +12,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use gtvp::planner::{BaselineParams, PlannerKind};
 use gtvp::scene::Setup;
 
+// The binary's allocator (src/main.rs), so the figures are the binary's.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn planners(c: &mut Criterion) {
     let setup = Setup::load("five_obstacles", None).expect("the reference scene loads");
     let problem = setup.scene.problem_at(100.0);

@@ -14,6 +14,10 @@ use criterion::{BatchSize, Criterion, criterion_group};
 use gtvp::planner::{GtvpPlanner, PathPlanner};
 use gtvp::scene::{Scene, Setup};
 
+// The binary's allocator (src/main.rs), so the figures are the binary's.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn setup() -> (Scene, GtvpPlanner) {
     let setup = Setup::load("five_obstacles", None).expect("the reference scene loads");
     let planner = setup.gtvp().expect("valid parameters");

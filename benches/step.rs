@@ -19,6 +19,10 @@ use gtvp::sim::SimWorld;
 use gtvp::sim::measure::measure;
 use gtvp::sim::run::{Observer, RunOptions, RunSummary, run};
 
+// The binary's allocator (src/main.rs), so the figures are the binary's.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn setup() -> Setup {
     Setup::load("five_obstacles", None).expect("the reference scene loads")
 }
