@@ -47,9 +47,9 @@
 use std::time::Instant;
 
 use super::forecast::Forecast;
+use super::placements::{Placements, Sequence};
 use crate::geometry::{
-    Vec2, body_clearance, body_clearance_below, bounding_box, point_box_distance,
-    point_segment_distance,
+    Vec2, body_clearance, body_clearance_below, point_box_distance, point_segment_distance,
 };
 use crate::named::Named;
 use crate::planner::{Bezier, Obstacle, PathPlanner, Plan, PlanStatus, PlanningProblem, shapes};
@@ -376,6 +376,8 @@ pub struct Controller {
     lag: f64,
     /// The last path whose followability was swept, and the answer.
     followability: (Vec<Vec2>, bool),
+    /// The body's placements along the motions the forecasts tried last.
+    placements: std::cell::RefCell<Placements>,
 }
 
 /// A smoothstep from the joint targets (feed first) commanded when a path
@@ -553,6 +555,7 @@ impl Controller {
             deformations: 0,
             lag: 0.0,
             followability: (Vec::new(), true),
+            placements: Default::default(),
             speed_limits: std::iter::once(robot.feed.velocity)
                 .chain(robot.joints.iter().map(|j| j.velocity))
                 .map(|v| if v > 0.0 { v } else { f64::INFINITY })
@@ -1356,20 +1359,20 @@ impl Controller {
         }
         let steps = (horizon / PREDICT_STEP).ceil() as usize;
         let mut worst = (f64::INFINITY, None);
-        let mut s = s0.clamp(0.0, path.length());
-        let mut body = self.mapping.targets(path, s);
+        let mut placements = self.placements.borrow_mut();
+        let placed = placements.of(path, s0, (speed, first));
+        if placed.is_empty() {
+            let s = s0.clamp(0.0, path.length());
+            placed.push(s, Some(self.mapping.targets(path, s)));
+        }
         let mut retracted_at = None;
         for k in 0..=steps {
             let tau = k as f64 * PREDICT_STEP;
-            if k > 0 {
-                let v = if tau <= first { speed } else { -retreat };
-                let wanted = (s + v * PREDICT_STEP).clamp(0.0, path.length());
-                // A body at rest is placed once.
-                if wanted != s {
-                    (s, body) = self.governed(path, &body, s, wanted, PREDICT_STEP);
-                }
+            if k == placed.len() {
+                self.place_next(placed, path, tau, (speed, first));
             }
-            let body_box = bounding_box(&body.realized);
+            let (s, body) = placed.step(k);
+            let (body_box, body) = (body.bounds, &body.targets);
             for &i in &relevant {
                 // An obstacle whose circle cannot come nearer than the worst
                 // so far is not placed (the slack covers rounding in placing it).
@@ -1400,6 +1403,33 @@ impl Controller {
             }
         }
         worst
+    }
+
+    /// The next step of a forecast's motion (the tip along `path` at `speed`
+    /// for `first` seconds from the sequence's first step, then retreating
+    /// at full speed), at `tau` seconds from its start.
+    fn place_next(
+        &self,
+        placed: &mut Sequence,
+        path: &ArcLengthPath,
+        tau: f64,
+        (speed, first): (f64, f64),
+    ) {
+        let Some((s, body)) = placed.last() else {
+            return;
+        };
+        let v = if tau <= first {
+            speed
+        } else {
+            -self.config.retreat_speed
+        };
+        let wanted = (s + v * PREDICT_STEP).clamp(0.0, path.length());
+        // A body at rest is placed once.
+        if wanted == s {
+            return placed.push(s, None);
+        }
+        let (s, moved) = self.governed(path, &body.targets, s, wanted, PREDICT_STEP);
+        placed.push(s, Some(moved));
     }
 
     /// The tip's move from `s_from` towards `s_to` along `path` in `dt`,
@@ -1710,6 +1740,45 @@ mod tests {
         assert_eq!(c.path.points(), fresh.as_slice());
         assert!(c.foresee(&c.path, c.s_tip, (0.0, 0.0), f64::NEG_INFINITY).0 >= 0.015);
         assert!(body_clearance(&[node, node], [&disc.shape], 0.0) < 0.1);
+    }
+
+    #[test]
+    fn a_remembered_motion_forecasts_as_a_fresh_one() {
+        let (_, mut c) = deployed_for(3.0);
+        // A disc closing in on the body at 40 mm/s, observed three times: when
+        // the body holds, retreats or deploys changes what the forecast meets.
+        c.forecast.observe(2.7, &[]);
+        for (t, gap) in [(2.8, 0.108), (2.9, 0.104), (3.0, 0.1)] {
+            let disc = disc_near(&c, c.targets.realized.len() - 3, gap, 0.05);
+            c.forecast.observe(t, std::slice::from_ref(&disc));
+        }
+        let period = c.config.replan_period;
+        let motions = [(0.0, 0.0), (0.0, period), (c.config.deploy_speed, period)];
+        // Early stops (a high floor) leave a motion part-placed; the calls
+        // after them go on from there, and other motions come in between.
+        let floors = [0.1, f64::NEG_INFINITY, 0.03, f64::NEG_INFINITY];
+        let mut minima = Vec::new();
+        for &floor in &floors {
+            for s0 in [c.s_tip, 0.5 * c.s_tip] {
+                for &motion in &motions {
+                    let remembered = c.foresee(&c.path, s0, motion, floor);
+                    let kept = std::mem::take(&mut *c.placements.borrow_mut());
+                    let fresh = c.foresee(&c.path, s0, motion, floor);
+                    *c.placements.borrow_mut() = kept;
+                    assert_eq!(
+                        remembered, fresh,
+                        "motion {motion:?}, s0 {s0}, floor {floor}"
+                    );
+                    minima.push(fresh.0);
+                }
+            }
+        }
+        // The disc is foreseen, and the motions meet it differently: full
+        // forecasts (floor -inf) of the six motions give six minima.
+        let full = &mut minima[6..12];
+        full.sort_by(f64::total_cmp);
+        assert!(full.windows(2).all(|w| w[0] < w[1]), "{full:?}");
+        assert!(full[0] < 0.08, "{full:?}");
     }
 
     #[test]

@@ -6,6 +6,7 @@
 pub mod controller;
 pub mod forecast;
 pub mod measure;
+mod placements;
 pub mod prism;
 pub mod run;
 pub mod world;

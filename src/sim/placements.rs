@@ -1,0 +1,128 @@
+//! The body's placements along the motions the controller's forecasts
+//! try, remembered from tick to tick.
+//!
+//! A forecast ([`crate::sim::controller`]'s `foresee`) moves the tip along
+//! a path (deploy or hold for a replan period, then retreat at full speed)
+//! and measures the body against the predicted obstacles every 20 ms. The
+//! placements (follow-the-leader targets, slowed to the joints' speed
+//! limits) depend only on the path, the start and the motion, not on the
+//! obstacles; they were three fifths of a forecast's time. While the body
+//! holds on an unchanged path, the verdict forecasts the same motion tick
+//! after tick against newly predicted obstacles: in five_obstacles
+//! replanning every step, 2625 of the 4633 forecasts that placed a body
+//! repeated the motion of the forecast just before. The last motion's
+//! placements are kept here, as far as a forecast has needed them, and
+//! extended on demand, so a forecast gets exactly the placements it would
+//! have computed. Keeping four motions hit no more often, and the
+//! look-ahead measured slower with them (by about a fifth; the cause was
+//! not isolated; more memory held between ticks is the likely one).
+
+use crate::geometry::{Vec2, bounding_box};
+use crate::robot::{ArcLengthPath, BodyTargets};
+
+/// Motions remembered (the most recent first): see the module doc.
+const REMEMBERED: usize = 1;
+
+/// A motion: the tip from arc length `s0` along `path` at `speed` for
+/// `first` seconds, then the retreat. Compared bit for bit.
+struct Motion {
+    points: Vec<Vec2>,
+    s0: u64,
+    speed: u64,
+    first: u64,
+}
+
+impl Motion {
+    fn is(&self, path: &ArcLengthPath, s0: f64, (speed, first): (f64, f64)) -> bool {
+        self.s0 == s0.to_bits()
+            && self.speed == speed.to_bits()
+            && self.first == first.to_bits()
+            && self.points.as_slice() == path.points()
+    }
+}
+
+/// One placement of the body: its targets and their bounding box.
+pub struct Body {
+    pub targets: BodyTargets,
+    pub bounds: (Vec2, Vec2),
+}
+
+impl Body {
+    pub fn new(targets: BodyTargets) -> Self {
+        let bounds = bounding_box(&targets.realized);
+        Self { targets, bounds }
+    }
+}
+
+/// The placements of one motion, step by step from its start.
+#[derive(Default)]
+pub struct Sequence {
+    /// Per forecast step: the tip's arc length and which of `bodies`.
+    steps: Vec<(f64, usize)>,
+    /// The distinct placements (a body at rest is placed once).
+    bodies: Vec<Body>,
+}
+
+impl Sequence {
+    /// Steps placed so far.
+    pub fn len(&self) -> usize {
+        self.steps.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.steps.is_empty()
+    }
+
+    /// The tip's arc length and the body at step `k` (< `len`).
+    pub fn step(&self, k: usize) -> (f64, &Body) {
+        let (s, b) = self.steps[k];
+        (s, &self.bodies[b])
+    }
+
+    /// The last step's tip and body; `None` before the first.
+    pub fn last(&self) -> Option<(f64, &Body)> {
+        self.len().checked_sub(1).map(|k| self.step(k))
+    }
+
+    /// Place the next step: the tip at `s`, the body `moved` there, or the
+    /// last body again when `moved` is `None` (at rest).
+    pub fn push(&mut self, s: f64, moved: Option<BodyTargets>) {
+        if let Some(targets) = moved {
+            self.bodies.push(Body::new(targets));
+        }
+        self.steps.push((s, self.bodies.len().saturating_sub(1)));
+    }
+}
+
+/// The last [`REMEMBERED`] motions' placements.
+#[derive(Default)]
+pub struct Placements {
+    motions: Vec<(Motion, Sequence)>,
+}
+
+impl Placements {
+    /// The placements remembered for the motion, made the most recent; an
+    /// empty sequence for a motion not remembered.
+    pub fn of(&mut self, path: &ArcLengthPath, s0: f64, motion: (f64, f64)) -> &mut Sequence {
+        match self
+            .motions
+            .iter()
+            .position(|(m, _)| m.is(path, s0, motion))
+        {
+            Some(i) => self.motions[..=i].rotate_right(1),
+            None => {
+                if self.motions.len() == REMEMBERED {
+                    self.motions.pop();
+                }
+                let m = Motion {
+                    points: path.points().to_vec(),
+                    s0: s0.to_bits(),
+                    speed: motion.0.to_bits(),
+                    first: motion.1.to_bits(),
+                };
+                self.motions.insert(0, (m, Sequence::default()));
+            }
+        }
+        &mut self.motions[0].1
+    }
+}
