@@ -129,20 +129,21 @@ impl ArcLengthPath {
         }
         let i = self.segment_at(s);
         let skip_to = self.segment_at(s - chord + SKIP_SLACK);
-        self.back_chord_between(i, skip_to, s, from, chord)
+        let here = (s, self.interpolate(i, s));
+        self.back_chord_between((i, skip_to), here, from, chord)
     }
 
-    /// [`Self::back_chord`] with its two segment lookups done:
-    /// `i = segment_at(s)`, `skip_to = segment_at(s - chord + SKIP_SLACK)`.
+    /// [`Self::back_chord`] with its lookups done: `i = segment_at(s)`,
+    /// `skip_to = segment_at(s - chord + SKIP_SLACK)`, and `here`, the arc
+    /// length `s` with `interpolate(i, s)`.
     fn back_chord_between(
         &self,
-        mut i: usize,
-        skip_to: usize,
-        s: f64,
+        (mut i, skip_to): (usize, usize),
+        here: (f64, Vec2),
         from: Vec2,
         chord: f64,
     ) -> Option<(f64, Vec2)> {
-        let mut hi = (s, self.interpolate(i, s));
+        let mut hi = here;
         if skip_to < i {
             hi = (self.s[skip_to + 1], self.points[skip_to + 1]);
             i = skip_to;
@@ -192,21 +193,21 @@ impl ArcLengthPath {
         }
         let i = self.segment_at(s);
         let skip_to = self.segment_at(s + chord - SKIP_SLACK);
-        self.forward_chord_between(i, skip_to, s, from, chord)
+        let here = (s, self.interpolate(i, s));
+        self.forward_chord_between((i, skip_to), here, from, chord)
     }
 
-    /// [`Self::forward_chord`] with its two segment lookups done:
-    /// `i = segment_at(s)`, `skip_to = segment_at(s + chord - SKIP_SLACK)`.
+    /// [`Self::forward_chord`] with its lookups done, as for
+    /// [`Self::back_chord_between`] (`skip_to = segment_at(s + chord - SKIP_SLACK)`).
     fn forward_chord_between(
         &self,
-        mut i: usize,
-        skip_to: usize,
-        s: f64,
+        (mut i, skip_to): (usize, usize),
+        here: (f64, Vec2),
         from: Vec2,
         chord: f64,
     ) -> Option<(f64, Vec2)> {
         let n = self.points.len();
-        let mut lo = (s, self.interpolate(i, s));
+        let mut lo = here;
         if skip_to > i {
             lo = (self.s[skip_to], self.points[skip_to]);
             i = skip_to;
@@ -494,13 +495,15 @@ impl FollowTheLeader {
                 let i = walks[0].segment_at(&extended, u);
                 let node = extended.interpolate(i, u);
                 let skip_ahead = walks[1].segment_at(&extended, u + ahead - SKIP_SLACK);
-                let Some((_, next)) = extended.forward_chord_between(i, skip_ahead, u, node, ahead)
+                // The chords start from the node itself, found once.
+                let Some((_, next)) =
+                    extended.forward_chord_between((i, skip_ahead), (u, node), node, ahead)
                 else {
                     break;
                 };
                 let skip_behind = walks[2].segment_at(&extended, u - behind + SKIP_SLACK);
                 let back = extended
-                    .back_chord_between(i, skip_behind, u, node, behind)
+                    .back_chord_between((i, skip_behind), (u, node), node, behind)
                     .map_or(self.direction, |(_, p)| node - p);
                 let fore = next - node;
                 let (c, d) = (cross(back, fore), back.dot(&fore));
