@@ -256,7 +256,7 @@ impl Recorder {
             return Err(e);
         }
         self.send_series()
-            .and_then(|()| self.rows.finish(&self.rec))
+            .and_then(|()| self.rows.finish())
             .map_err(|e| err("cannot finish the recording", e))?;
         self.rec
             .flush_blocking()
@@ -297,11 +297,11 @@ impl Recorder {
         self.buffer_series(v);
         if self.streaming && v.t >= self.sent_until + STREAM_BATCH {
             self.send_series()?;
-            self.rows.send(&self.rec)?;
+            self.rows.send()?;
             self.sent_until = v.t;
         }
         if !self.streaming && self.rows.len() >= FILE_ROWS {
-            self.rows.send(&self.rec)?;
+            self.rows.send()?;
         }
         self.log_contacts(v)?;
         self.log_events(v)?;

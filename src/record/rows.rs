@@ -38,6 +38,7 @@ pub struct Rows {
     constant_logged: HashSet<EntityPath>,
     to_chunks: Option<mpsc::Sender<Batch>>,
     chunker: Option<JoinHandle<RecordingStreamResult<()>>>,
+    rec: RecordingStream,
 }
 
 struct Row {
@@ -52,12 +53,13 @@ impl Rows {
     /// own, off the simulation's.
     pub fn new(rec: RecordingStream) -> Self {
         let (to_chunks, batches) = mpsc::channel::<Batch>();
+        let stream = rec.clone();
         let chunker = std::thread::Builder::new()
             .name("gtvp_rows".into())
             .spawn(move || {
                 for batch in batches {
                     for (path, rows) in batch {
-                        rec.send_chunk(chunk_of(path, rows)?);
+                        stream.send_chunk(chunk_of(path, rows)?);
                     }
                 }
                 Ok(())
@@ -71,6 +73,7 @@ impl Rows {
             // The thread cannot be spawned only when the process is out of
             // threads; the rows are then sent from here.
             chunker: chunker.ok(),
+            rec,
         }
     }
 
@@ -124,7 +127,7 @@ impl Rows {
     }
 
     /// Send every waiting row, one chunk per entity.
-    pub fn send(&mut self, rec: &RecordingStream) -> RecordingStreamResult<()> {
+    pub fn send(&mut self) -> RecordingStreamResult<()> {
         let batch = std::mem::take(&mut self.waiting);
         self.len = 0;
         let batch = match (&self.chunker, &self.to_chunks) {
@@ -136,14 +139,14 @@ impl Rows {
             _ => batch,
         };
         for (path, rows) in batch {
-            rec.send_chunk(chunk_of(path, rows)?);
+            self.rec.send_chunk(chunk_of(path, rows)?);
         }
         Ok(())
     }
 
-    /// Send what waits and wait for the chunks to be handed to `rec`.
-    pub fn finish(&mut self, rec: &RecordingStream) -> RecordingStreamResult<()> {
-        self.send(rec)?;
+    /// Send what waits and wait for the chunks to be handed to the stream.
+    pub fn finish(&mut self) -> RecordingStreamResult<()> {
+        self.send()?;
         self.to_chunks = None;
         match self.chunker.take().map(JoinHandle::join) {
             Some(Ok(sent)) => sent,
@@ -157,6 +160,17 @@ impl Rows {
     }
 }
 
+impl Drop for Rows {
+    /// A run that ends on an error drops the recorder unfinished: its rows
+    /// still reach the stream (and the file), as rows logged directly do.
+    fn drop(&mut self) {
+        if self.chunker.is_some() {
+            // The error, if any, has nowhere to go: the run's own is reported.
+            let _ = self.finish();
+        }
+    }
+}
+
 /// One entity's rows as a chunk.
 fn chunk_of(path: EntityPath, rows: Vec<Row>) -> RecordingStreamResult<Chunk> {
     let chunk = rows
@@ -166,4 +180,46 @@ fn chunk_of(path: EntityPath, rows: Vec<Row>) -> RecordingStreamResult<Chunk> {
         })
         .build()?;
     Ok(chunk)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The entity paths of the data chunks in `msgs`.
+    fn entities(msgs: &[rerun::log::LogMsg]) -> Vec<String> {
+        msgs.iter()
+            .filter_map(|m| match m {
+                rerun::log::LogMsg::ArrowMsg(_, arrow) => Chunk::from_arrow_msg(arrow).ok(),
+                _ => None,
+            })
+            .map(|c| c.entity_path().to_string())
+            .collect()
+    }
+
+    #[test]
+    fn rows_reach_the_stream_finished_or_dropped() {
+        for finished in [true, false] {
+            let (rec, storage) = rerun::RecordingStreamBuilder::new("rows_test")
+                .memory()
+                .expect("a memory recording");
+            let mut rows = Rows::new(rec.clone());
+            for step in 0..3 {
+                rows.at(step as f64 * 0.1, step);
+                rows.log("a", &rerun::Points3D::new([[0.0, 0.0, step as f32]]));
+                rows.log_with("b", &rerun::Points3D::new([[1.0, 0.0, 0.0]]), || {
+                    rerun::Points3D::update_fields().with_radii([0.1])
+                });
+            }
+            if finished {
+                rows.finish().expect("sent");
+            }
+            drop(rows);
+            rec.flush_blocking().expect("flushed");
+            let mut sent = entities(&storage.take());
+            sent.retain(|e| !e.starts_with("/__"));
+            sent.sort();
+            assert_eq!(sent, ["/a", "/b"], "finished: {finished}");
+        }
+    }
 }
