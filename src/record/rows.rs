@@ -58,9 +58,7 @@ impl Rows {
             .name("gtvp_rows".into())
             .spawn(move || {
                 for batch in batches {
-                    for (path, rows) in batch {
-                        stream.send_chunk(chunk_of(path, rows)?);
-                    }
+                    send_chunks(&stream, batch)?;
                 }
                 Ok(())
             });
@@ -138,10 +136,7 @@ impl Rows {
             },
             _ => batch,
         };
-        for (path, rows) in batch {
-            self.rec.send_chunk(chunk_of(path, rows)?);
-        }
-        Ok(())
+        send_chunks(&self.rec, batch)
     }
 
     /// Send what waits and wait for the chunks to be handed to the stream.
@@ -171,15 +166,18 @@ impl Drop for Rows {
     }
 }
 
-/// One entity's rows as a chunk.
-fn chunk_of(path: EntityPath, rows: Vec<Row>) -> RecordingStreamResult<Chunk> {
-    let chunk = rows
-        .into_iter()
-        .fold(Chunk::builder(path), |chunk, r| {
-            chunk.with_serialized_batches(r.id, r.time, r.batches)
-        })
-        .build()?;
-    Ok(chunk)
+/// Each entity's rows of `batch` as one chunk, handed to `rec`.
+fn send_chunks(rec: &RecordingStream, batch: Batch) -> RecordingStreamResult<()> {
+    for (path, rows) in batch {
+        let chunk = rows
+            .into_iter()
+            .fold(Chunk::builder(path), |chunk, r| {
+                chunk.with_serialized_batches(r.id, r.time, r.batches)
+            })
+            .build()?;
+        rec.send_chunk(chunk);
+    }
+    Ok(())
 }
 
 #[cfg(test)]

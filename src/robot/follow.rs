@@ -485,23 +485,23 @@ impl FollowTheLeader {
             };
             // The node, the chord ahead and the chord behind all move
             // forward with u: their segments are walked to, not searched.
-            let mut walks = [
+            let (mut at_node, mut at_ahead, mut at_behind) = (
                 SegmentWalk::default(),
                 SegmentWalk::default(),
                 SegmentWalk::default(),
-            ];
+            );
             let mut u = lead - ahead;
             while u <= extended.length() {
-                let i = walks[0].segment_at(&extended, u);
+                let i = at_node.segment_at(&extended, u);
                 let node = extended.interpolate(i, u);
-                let skip_ahead = walks[1].segment_at(&extended, u + ahead - SKIP_SLACK);
+                let skip_ahead = at_ahead.segment_at(&extended, u + ahead - SKIP_SLACK);
                 // The chords start from the node itself, found once.
                 let Some((_, next)) =
                     extended.forward_chord_between((i, skip_ahead), (u, node), node, ahead)
                 else {
                     break;
                 };
-                let skip_behind = walks[2].segment_at(&extended, u - behind + SKIP_SLACK);
+                let skip_behind = at_behind.segment_at(&extended, u - behind + SKIP_SLACK);
                 let back = extended
                     .back_chord_between((i, skip_behind), (u, node), node, behind)
                     .map_or(self.direction, |(_, p)| node - p);

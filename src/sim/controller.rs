@@ -1361,15 +1361,11 @@ impl Controller {
         let mut worst = (f64::INFINITY, None);
         let mut placements = self.placements.borrow_mut();
         let placed = placements.of(path, s0, (speed, first));
-        if placed.is_empty() {
-            let s = s0.clamp(0.0, path.length());
-            placed.push(s, Some(self.mapping.targets(path, s)));
-        }
         let mut retracted_at = None;
         for k in 0..=steps {
             let tau = k as f64 * PREDICT_STEP;
             if k == placed.len() {
-                self.place_next(placed, path, tau, (speed, first));
+                self.place_next(placed, (path, s0), tau, (speed, first));
             }
             let (s, body) = placed.step(k);
             let (body_box, body) = (body.bounds, &body.targets);
@@ -1405,18 +1401,19 @@ impl Controller {
         worst
     }
 
-    /// The next step of a forecast's motion (the tip along `path` at `speed`
-    /// for `first` seconds from the sequence's first step, then retreating
-    /// at full speed), at `tau` seconds from its start.
+    /// The next step of a forecast's motion (the tip from `s0` along `path`
+    /// at `speed` for `first` seconds, then retreating at full speed), at
+    /// `tau` seconds from its start.
     fn place_next(
         &self,
         placed: &mut Sequence,
-        path: &ArcLengthPath,
+        (path, s0): (&ArcLengthPath, f64),
         tau: f64,
         (speed, first): (f64, f64),
     ) {
         let Some((s, body)) = placed.last() else {
-            return;
+            let s = s0.clamp(0.0, path.length());
+            return placed.push(s, Some(self.mapping.targets(path, s)));
         };
         let v = if tau <= first {
             speed

@@ -69,10 +69,6 @@ impl Sequence {
         self.steps.len()
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.steps.is_empty()
-    }
-
     /// The tip's arc length and the body at step `k` (< `len`).
     pub fn step(&self, k: usize) -> (f64, &Body) {
         let (s, b) = self.steps[k];
