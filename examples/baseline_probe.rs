@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let plan = p.plan(&problem, 0.0);
             times.push(started.elapsed().as_secs_f64() * 1e6);
             if plan.is_feasible() {
-                lengths.push(plan.metrics.length * 1e3);
+                lengths.push(plan.metrics().length * 1e3);
             }
         }
         times.sort_by(f64::total_cmp);

@@ -15,7 +15,7 @@
 //! let plan = planner.plan(&setup.scene.problem_at(100.0), 0.0);
 //! assert_ne!(plan.status, PlanStatus::Infeasible);
 //! // A rigorous lower bound of the whole curve's clearance, at least the margin.
-//! assert!(plan.metrics.certified_clearance >= plan.margin);
+//! assert!(plan.certified_clearance >= plan.margin);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 

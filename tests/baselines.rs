@@ -76,7 +76,7 @@ fn assert_valid(planner: &mut dyn PathPlanner, problem: &PlanningProblem, what: 
         "{what}: leaves the bounds"
     );
     assert!(
-        (plan.metrics.length - length).abs() < 1e-9,
+        (plan.metrics().length - length).abs() < 1e-9,
         "{what}: length"
     );
 }
@@ -185,7 +185,7 @@ fn rrt_star_is_no_longer_than_rrt_on_the_same_seeds() {
             .map(|seed| {
                 planner(&scene, kind, seed)
                     .plan(&problem, 0.0)
-                    .metrics
+                    .metrics()
                     .length
             })
             .collect();

@@ -94,7 +94,7 @@ fn thousand_and_one_plans_are_certified_g2_short_and_steady() {
             }
         }
         if [90, 95, 100].contains(&(t as i32)) && (t - t.round()).abs() < 1e-9 {
-            lengths.insert(t as i32, plan.metrics.length);
+            lengths.insert(t as i32, plan.metrics().length);
         }
         let now = samples(&plan.pieces, 32);
         if t >= 83.0

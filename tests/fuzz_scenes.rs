@@ -290,7 +290,7 @@ fn exercise(
     };
     for t in [0.0, scene.duration * 0.37, scene.duration] {
         let plan = PathPlanner::plan(&mut planner, &scene.problem_at(t), 0.0);
-        let kept = plan.metrics.certified_clearance >= plan.margin;
+        let kept = plan.certified_clearance >= plan.margin;
         if plan.is_feasible() && !kept {
             return Err(format!(
                 "{name}: a feasible plan below its margin at t = {t}"

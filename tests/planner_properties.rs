@@ -132,7 +132,7 @@ fn ten_thousand_random_scenes_are_certified_or_refused() {
         if plan.is_feasible() {
             feasible.set(feasible.get() + 1);
             blocked.set(blocked.get() + usize::from(plan.obstacles.iter().any(|o| o.blocking)));
-            let c = plan.metrics.certified_clearance;
+            let c = plan.certified_clearance;
             prop_assert!(
                 c >= plan.margin,
                 "certified {} below margin {}",

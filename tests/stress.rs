@@ -94,7 +94,7 @@ fn guided_fallback_finds_the_narrow_passage(scene: &str, t: f64) {
     assert!(check.is_valid(), "{:?}", check.fault());
     let dense = dense_clearance(&plan.pieces, &problem.obstacles, 0.0005);
     assert!(dense >= margin, "dense {dense} margin {margin}");
-    assert!(plan.metrics.certified_clearance <= dense + 1e-9);
+    assert!(plan.certified_clearance <= dense + 1e-9);
 }
 
 #[test]

@@ -409,7 +409,7 @@ fn end_runs(
         let plan = planner.plan(&problem, 0.0);
         let us = started.elapsed().as_secs_f64() * 1e6;
         let valid = is_valid(&plan, &problem);
-        out.push((us, valid.then_some(plan.metrics.length * 1e3)));
+        out.push((us, valid.then_some(plan.metrics().length * 1e3)));
     }
     Ok(out)
 }
@@ -565,13 +565,14 @@ fn judge(
     *previous = Some(samples);
     let path = ArcLengthPath::from_pieces(&plan.pieces);
     let body = mapping.targets(&path, path.length());
+    let metrics = plan.metrics();
     Tick {
         t,
         plan_time_us,
         status: plan.status,
-        length_mm: plan.metrics.length * 1e3,
+        length_mm: metrics.length * 1e3,
         clearance_mm: check.clearance * 1e3,
-        min_radius_mm: plan.metrics.min_radius * 1e3,
+        min_radius_mm: metrics.min_radius * 1e3,
         largest_turn_deg: largest_turn(&plan.pieces).to_degrees(),
         change_mm,
         deflection_deg: body.largest_deflection.to_degrees(),
@@ -706,8 +707,8 @@ fn order_run(
             previous = None;
             continue;
         }
-        min_clearance = min_clearance.min(plan.metrics.certified_clearance);
-        lengths.push(plan.metrics.length * 1e3);
+        min_clearance = min_clearance.min(plan.certified_clearance);
+        lengths.push(plan.metrics().length * 1e3);
         let samples = sample_path(&plan.pieces, CHANGE_SPACING);
         if let Some(prev) = &previous {
             let c = curve_distance(&samples, prev) * 1e3;

@@ -56,14 +56,14 @@ pub fn plan_to_json(plan: &Plan, t: f64, units: Units, plan_time_us: f64) -> Val
             }
         })
         .collect();
-    let m = &plan.metrics;
+    let m = plan.metrics();
     json!({
         "t": t,
         "units": units.symbol(),
         "status": plan.status.name(),
         "method": plan.method.name(),
         "margin": plan.margin * per_metre,
-        "certified_clearance": finite(m.certified_clearance * per_metre),
+        "certified_clearance": finite(plan.certified_clearance * per_metre),
         "min_radius": finite(m.min_radius * per_metre),
         "length": m.length * per_metre,
         "continuity": m.continuity,

@@ -9,7 +9,7 @@ use crate::scene::Scene;
 /// and refusal, one fact a line.
 pub fn plan_text(plan: &Plan, scene: &Scene, t: f64, kind: PlannerKind, micros: f64) -> String {
     let units = scene.units;
-    let m = &plan.metrics;
+    let m = plan.metrics();
     let mut out = String::new();
     // Writing into a String cannot fail.
     let _ = writeln!(
@@ -24,7 +24,7 @@ pub fn plan_text(plan: &Plan, scene: &Scene, t: f64, kind: PlannerKind, micros: 
         "  method {}, margin {}, certified clearance {}",
         plan.method.name(),
         units.length(plan.margin),
-        units.length(m.certified_clearance)
+        units.length(plan.certified_clearance)
     );
     if plan.is_feasible() {
         let _ = writeln!(

@@ -38,23 +38,21 @@ use super::amplify::{
     Group, MAX_LEG_POINTS, amplify_groups, bridge_same_side, control_polygon, pad_to,
 };
 use super::baseline::{BaselineParams, corridor};
-use super::bezier::{BernsteinBasis, Bezier, radius_of_curvature};
+use super::bezier::{BernsteinBasis, Bezier};
 use super::bspline::ClampedBSpline;
 use super::center::mid;
 use super::certify::{ObstacleBound, certify_all};
 use super::features::{ObstacleFeatures, extract, extract_group, fuzzy_center, judge_side};
 use super::interface::PathPlanner;
 use super::kind::PlannerKind;
-use super::outcome::{
-    Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanMethod, PlanStatus, Repair,
-};
+use super::outcome::{Infeasibility, ObstacleReport, Plan, PlanMethod, PlanStatus, Repair};
 use super::params::{ParamError, PlannerParams};
 use super::problem::{PlanningProblem, Side};
 use super::validity::{Checker, problem_fault};
 use crate::geometry::{LineFrame, Vec2, WorldShape, closest_point, curve_distance, shape_distance};
 
-/// Samples per piece for length and curvature.
-const METRIC_SAMPLES: usize = 9;
+/// Samples per piece for a candidate's length and its change from the previous plan.
+const METRIC_SAMPLES: usize = super::measure::SAMPLES;
 /// Of those, every CHANGE_STRIDE-th is kept to compare consecutive plans.
 const CHANGE_STRIDE: usize = 2;
 /// Per tick, a remembered k relaxes towards the nominal k by this factor.
@@ -564,6 +562,7 @@ impl GtvpPlanner {
         let base_sides = self.remembered_sides(stage, &units);
         let scales = self.remembered_scales(stage, &units);
         let searched = searched_units(stage, &units, shortfall);
+        let previous = self.previous_samples();
         let m = searched.len();
         let mut best: Option<((f64, f64), Candidate)> = None;
         for mask in 0..1u32 << m {
@@ -578,7 +577,11 @@ impl GtvpPlanner {
                 continue;
             };
             // Temporal consistency first (in steps of CHANGE_QUANTUM), then length.
-            let change = (self.change_from_previous(&c.pieces) / CHANGE_QUANTUM).ceil();
+            let change = match &previous {
+                Some(p) => curve_distance(&change_samples(&self.basis, &c.pieces), p),
+                None => 0.0,
+            };
+            let change = (change / CHANGE_QUANTUM).ceil();
             let key = (change, length(&c.pieces));
             if best.as_ref().is_none_or(|(k, _)| key < *k) {
                 best = Some((key, c));
@@ -587,13 +590,11 @@ impl GtvpPlanner {
         best.map(|(_, c)| c)
     }
 
-    /// How far a candidate lies from the previous plan (0 without one).
-    fn change_from_previous(&mut self, pieces: &[Bezier]) -> f64 {
-        let Some(previous) = self.previous.as_ref() else {
-            return 0.0;
-        };
-        let samples = change_samples(&self.basis, pieces);
-        curve_distance(&samples, previous)
+    /// The previous plan's curve, at the samples candidates are compared by.
+    fn previous_samples(&self) -> Option<Vec<Vec2>> {
+        let control = self.previous.as_ref()?;
+        let spline = ClampedBSpline::new(self.params.order, control.clone());
+        Some(change_samples(&self.basis, &spline.to_bezier_pieces()))
     }
 
     /// The guided fallback: a corridor from a sampling search, smoothed into
@@ -722,34 +723,10 @@ impl GtvpPlanner {
         repairs: Vec<Repair>,
         certified_clearance: f64,
     ) -> Plan {
-        let (mut pts, mut d1, mut d2) = (Vec::new(), Vec::new(), Vec::new());
-        let mut samples: Vec<Vec2> = Vec::with_capacity(pieces.len() * METRIC_SAMPLES);
-        let mut length = 0.0;
-        let mut min_radius = f64::INFINITY;
-        let mut continuity = Continuity::G2;
-        let mut last: Option<(Vec2, Vec2, Vec2)> = None;
-        for piece in &pieces {
-            self.basis.sample(piece, &mut pts, &mut d1, &mut d2);
-            length += pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum::<f64>();
-            for (a, b) in d1.iter().zip(&d2) {
-                min_radius = min_radius.min(radius_of_curvature(*a, *b));
-            }
-            if let Some((p_end, t_end, a_end)) = last {
-                continuity = continuity.min(joint_continuity(
-                    (p_end, t_end, a_end),
-                    (pts[0], d1[0], d2[0]),
-                    length,
-                ));
-            }
-            let k = pts.len() - 1;
-            last = Some((pts[k], d1[k], d2[k]));
-            let skip = usize::from(!samples.is_empty()) * CHANGE_STRIDE;
-            samples.extend(pts.iter().skip(skip).step_by(CHANGE_STRIDE));
-        }
-        // Kept to rank the side search's candidates at the next plan. The
-        // change itself is not measured here, as for every planner: it would
-        // count as plan time; the comparison measures it for all alike.
-        self.previous = Some(samples);
+        // Kept to rank the side search's candidates at the next plan, and
+        // sampled only then. The plan does not measure itself, as for every
+        // planner: that would count as plan time (`planner::measure`).
+        self.previous = Some(control_polygon.clone());
         Plan {
             status,
             method: PlanMethod::Gtvp,
@@ -759,12 +736,7 @@ impl GtvpPlanner {
             obstacles,
             repairs,
             groups: vec![],
-            metrics: Metrics {
-                length,
-                certified_clearance,
-                min_radius,
-                continuity,
-            },
+            certified_clearance,
             infeasible: None,
         }
     }
@@ -971,7 +943,7 @@ fn length(pieces: &[Bezier]) -> f64 {
         .sum()
 }
 
-/// The samples a plan is compared to the previous one by (as in `finish`).
+/// The samples a plan is compared to the previous one by.
 fn change_samples(basis: &BernsteinBasis, pieces: &[Bezier]) -> Vec<Vec2> {
     let (mut pts, mut d1, mut d2) = (Vec::new(), Vec::new(), Vec::new());
     let mut samples: Vec<Vec2> = Vec::with_capacity(pieces.len() * METRIC_SAMPLES);
@@ -1025,36 +997,6 @@ fn corridor_polygon(route: &[Vec2], corner: f64, leg: f64, min_points: usize) ->
     }
     pad_to(&mut out, min_points);
     out
-}
-
-impl PartialOrd for Continuity {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Continuity {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        (*self as u8).cmp(&(*other as u8))
-    }
-}
-
-/// G0/G1/G2 at a joint from position, tangent and second derivative on each side.
-fn joint_continuity(a: (Vec2, Vec2, Vec2), b: (Vec2, Vec2, Vec2), scale: f64) -> Continuity {
-    let tol = 1e-9 * scale.max(1.0);
-    if (a.0 - b.0).norm() > tol {
-        return Continuity::G0;
-    }
-    let (ta, tb) = (a.1.normalize(), b.1.normalize());
-    if crate::geometry::cross(ta, tb).abs() > 1e-7 || ta.dot(&tb) < 0.0 {
-        return Continuity::G0;
-    }
-    let curvature = |d1: Vec2, d2: Vec2| crate::geometry::cross(d1, d2) / d1.norm().powi(3);
-    let (ka, kb) = (curvature(a.1, a.2), curvature(b.1, b.2));
-    if (ka - kb).abs() > 1e-6 * (1.0 + ka.abs().max(kb.abs())) {
-        return Continuity::G1;
-    }
-    Continuity::G2
 }
 
 /// Move the control points that shape the closest approach away from the
@@ -1229,7 +1171,7 @@ mod tests {
         let plan = planner().plan(&p, 0.0);
         assert_eq!(plan.method, PlanMethod::Gtvp);
         assert!(plan.is_feasible(), "{:?}", plan.infeasible);
-        assert!(plan.metrics.certified_clearance >= MARGIN);
+        assert!(plan.certified_clearance >= MARGIN);
         assert!(check_path(&plan.pieces, &p, MARGIN).is_valid());
         // Judge_Side: C above the line, so the path passes below it.
         assert_eq!(plan.obstacles[0].side, Some(Side::Right));
@@ -1244,7 +1186,7 @@ mod tests {
         assert!(raised.margin > MARGIN + 0.019);
         assert!(raised.is_feasible(), "{:?}", raised.infeasible);
         assert_eq!(raised.obstacles[0].side, side);
-        assert!(raised.metrics.certified_clearance >= raised.margin);
+        assert!(raised.certified_clearance >= raised.margin);
     }
 
     #[test]

@@ -49,10 +49,9 @@
 //!
 //! # Limitations
 //! The path is planned for the centre line; the body's width and the links'
-//! chords are covered by the margin. The radius of curvature is reported, not
-//! enforced: a path tighter than the robot can bend is returned with
-//! `min_radius` below the robot's (the follow-the-leader mapping clamps the
-//! joints). Obstacles are passed in the order of their O0 along the line; two
+//! chords are covered by the margin. The radius of curvature is not enforced
+//! here: [`measure`] reports it on demand, and the controller refuses a path
+//! tighter than its body can follow (`robot::follow`'s sweep). Obstacles are passed in the order of their O0 along the line; two
 //! blocking obstacles that overlap along the line on opposite sides are
 //! chained in that order and left to certification.
 //!
@@ -63,7 +62,7 @@
 //! planner by kind; [`params`] defines every tunable parameter once, with its
 //! range; [`validity`] is the one rule every path is judged by; [`baseline`]
 //! holds the sampling planners of the paper's comparison (RRT, RRT-Connect,
-//! RRT*).
+//! RRT*); [`measure`] measures any planner's path for those who read it.
 
 pub mod amplify;
 pub mod baseline;
@@ -76,6 +75,7 @@ pub mod features;
 pub mod gtvp;
 pub mod interface;
 pub mod kind;
+pub mod measure;
 pub mod outcome;
 pub mod params;
 pub mod problem;
@@ -86,8 +86,7 @@ pub use bezier::Bezier;
 pub use gtvp::GtvpPlanner;
 pub use interface::PathPlanner;
 pub use kind::PlannerKind;
-pub use outcome::{
-    Continuity, Infeasibility, Metrics, ObstacleReport, Plan, PlanMethod, PlanStatus, Repair,
-};
+pub use measure::{Continuity, Metrics};
+pub use outcome::{Infeasibility, ObstacleReport, Plan, PlanMethod, PlanStatus, Repair};
 pub use params::{MidMethod, ParamError, PlannerParams, Range, SidePolicy, Tunable};
 pub use problem::{Bounds, Obstacle, PlanningProblem, Side, shapes};

@@ -3,6 +3,7 @@
 //! infeasible planner status).
 
 use super::bezier::Bezier;
+use super::measure::{Metrics, measure};
 use super::problem::Side;
 use crate::geometry::{ShapeClass, Vec2};
 
@@ -99,25 +100,6 @@ pub struct ObstacleReport {
     pub clearance: f64,
 }
 
-/// Geometric smoothness at the joints between pieces.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-pub enum Continuity {
-    G0,
-    G1,
-    G2,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct Metrics {
-    /// Arc length (m).
-    pub length: f64,
-    /// Rigorous lower bound of the clearance over the whole curve (m).
-    pub certified_clearance: f64,
-    /// Smallest radius of curvature at the sample points (m).
-    pub min_radius: f64,
-    pub continuity: Continuity,
-}
-
 /// One plan: the path as Bezier pieces, and its explanation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
@@ -133,13 +115,20 @@ pub struct Plan {
     pub repairs: Vec<Repair>,
     /// Obstacles passed as one group (on one side), by name.
     pub groups: Vec<Vec<String>>,
-    pub metrics: Metrics,
+    /// Rigorous lower bound of the clearance over the whole curve (m); for a
+    /// refusal, what the best attempt reached (NaN when nothing was tried).
+    pub certified_clearance: f64,
     pub infeasible: Option<Infeasibility>,
 }
 
 impl Plan {
     pub fn is_feasible(&self) -> bool {
         self.status != PlanStatus::Infeasible
+    }
+
+    /// The path's length, smallest radius and continuity, measured now.
+    pub fn metrics(&self) -> Metrics {
+        measure(&self.pieces)
     }
 
     /// The one refused plan: no path, the obstacles' reports (possibly
@@ -161,12 +150,7 @@ impl Plan {
             obstacles,
             repairs: vec![],
             groups: vec![],
-            metrics: Metrics {
-                length: 0.0,
-                certified_clearance: clearance,
-                min_radius: 0.0,
-                continuity: Continuity::G0,
-            },
+            certified_clearance: clearance,
             infeasible: Some(why),
         }
     }

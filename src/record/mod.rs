@@ -493,10 +493,11 @@ impl Recorder {
             "plots/plan_time/decades",
             &rerun::Scalars::new([1.0, 2.0, 3.0]),
         );
-        if plan.status != PlanStatus::Infeasible && plan.metrics.min_radius.is_finite() {
+        let min_radius = plan.metrics().min_radius;
+        if plan.status != PlanStatus::Infeasible && min_radius.is_finite() {
             self.rows.log(
                 "plots/min_radius",
-                &rerun::Scalars::new([plan.metrics.min_radius * self.per_metre]),
+                &rerun::Scalars::new([min_radius * self.per_metre]),
             );
         }
         let searched = plan.method != PlanMethod::Gtvp || !plan.groups.is_empty();

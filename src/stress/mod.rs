@@ -334,12 +334,12 @@ pub fn check_instant(setup: &Setup, t: f64) -> Result<InstantOutcome, ParamError
         let dense = dense::dense_clearance(&plan.pieces, &problem.obstacles, DENSE_SPACING);
         out.gtvp_method = Some(plan.method.name().to_string());
         out.gtvp_valid = valid(&plan.pieces, &problem, margin);
-        out.certified_clearance = Some(plan.metrics.certified_clearance);
+        out.certified_clearance = Some(plan.certified_clearance);
         out.dense_clearance = Some(dense);
         // The certified bound must not exceed what the samples measure, and
         // a path said to keep the margin must keep it.
-        out.silent_violation = plan.metrics.certified_clearance > dense + 1e-9
-            || (out.gtvp_valid && dense < margin - 1e-9);
+        out.silent_violation =
+            plan.certified_clearance > dense + 1e-9 || (out.gtvp_valid && dense < margin - 1e-9);
     }
     Ok(out)
 }

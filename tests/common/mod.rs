@@ -41,7 +41,7 @@ pub fn end_tangents(pieces: &[Bezier]) -> (Vec2, Vec2) {
 /// clearance is never below the certified bound, which is at least the margin.
 pub fn assert_certified_and_checked(plan: &Plan, obstacles: &[Obstacle], what: &str) {
     assert!(plan.is_feasible(), "{what}: refused: {:?}", plan.infeasible);
-    let c = plan.metrics.certified_clearance;
+    let c = plan.certified_clearance;
     assert!(
         c >= plan.margin,
         "{what}: certified clearance {c} below margin {}",

@@ -32,7 +32,7 @@ use rand::rngs::StdRng;
 use super::bezier::Bezier;
 use super::interface::PathPlanner;
 use super::kind::PlannerKind;
-use super::outcome::{Continuity, Infeasibility, Metrics, Plan, PlanMethod, PlanStatus};
+use super::outcome::{Infeasibility, Plan, PlanMethod, PlanStatus};
 use super::params::{ParamError, PlannerParams, Range};
 use super::problem::{Bounds, PlanningProblem};
 use super::validity::{Checker, check_path, problem_fault};
@@ -307,11 +307,6 @@ fn finish(problem: &PlanningProblem, margin: f64, found: Result<Vec<Vec2>, Infea
             },
         );
     }
-    let length = points.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
-    let turns = points.windows(3).any(|w| {
-        let (a, b) = (w[1] - w[0], w[2] - w[1]);
-        crate::geometry::cross(a, b).abs() > 1e-12 * a.norm() * b.norm()
-    });
     Plan {
         status: PlanStatus::Certified,
         method: PlanMethod::Sampling,
@@ -321,17 +316,7 @@ fn finish(problem: &PlanningProblem, margin: f64, found: Result<Vec<Vec2>, Infea
         obstacles: vec![],
         repairs: vec![],
         groups: vec![],
-        metrics: Metrics {
-            length,
-            certified_clearance: check.clearance,
-            // A corner has no radius: a polyline that turns asks for zero.
-            min_radius: if turns { 0.0 } else { f64::INFINITY },
-            continuity: if turns {
-                Continuity::G0
-            } else {
-                Continuity::G2
-            },
-        },
+        certified_clearance: check.clearance,
         infeasible: None,
     }
 }
