@@ -16,8 +16,8 @@
 use super::bezier::Bezier;
 use crate::geometry::distance::point_segment_distance_squared;
 use crate::geometry::{
-    Vec2, WorldShape, bounding_box, point_box_distance, point_segment_distance,
-    point_shape_distance, segment_shape_distance,
+    Vec2, WorldShape, bounding_box, point_segment_distance, point_shape_distance,
+    segment_shape_distance,
 };
 
 /// Absolute allowance for rounding in the distance arithmetic (m).
@@ -60,6 +60,8 @@ struct Search<'a> {
     /// Bounds at or above this cannot change the clearance over all obstacles
     /// (another obstacle is already known to be that close): stop refining there.
     ceiling: f64,
+    /// The pieces still to refine, nearest first by their boxes' gap (m).
+    order: Vec<(f64, usize)>,
 }
 
 impl Search<'_> {
@@ -127,7 +129,9 @@ impl Search<'_> {
 /// Certify `pieces` against one obstacle.
 pub fn certify_obstacle(pieces: &[Bezier], shape: &WorldShape, tolerance: f64) -> ObstacleBound {
     let boxes: Vec<(Vec2, Vec2)> = pieces.iter().map(|p| bounding_box(&p.points)).collect();
-    certify_with(pieces, &boxes, shape, tolerance, f64::INFINITY)
+    let mut search = Search::start(pieces, &boxes, shape, tolerance);
+    search.run(pieces, f64::INFINITY);
+    search.bound()
 }
 
 /// Certify `pieces` against every obstacle. The bound is tight (within
@@ -142,88 +146,93 @@ pub fn certify_all<'a>(
     floor: f64,
 ) -> Vec<ObstacleBound> {
     let boxes: Vec<(Vec2, Vec2)> = pieces.iter().map(|p| bounding_box(&p.points)).collect();
-    let shapes: Vec<&WorldShape> = shapes.collect();
-    // Nearest obstacles first, by their bounding circles against the pieces' boxes.
-    let mut order: Vec<(f64, usize)> = shapes
-        .iter()
-        .enumerate()
-        .map(|(i, shape)| {
-            let (c, r) = shape.bounding_circle();
-            let gap = boxes
-                .iter()
-                .map(|&b| point_box_distance(c, b) - r)
-                .fold(f64::INFINITY, f64::min);
-            (gap, i)
-        })
+    let mut searches: Vec<Search<'_>> = shapes
+        .map(|shape| Search::start(pieces, &boxes, shape, tolerance))
         .collect();
-    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out: Vec<Option<ObstacleBound>> = vec![None; shapes.len()];
+    // Nearest first, by each obstacle's first upper bound (a point on the
+    // curve): the closest obstacle is then usually refined first, and its
+    // clearance is the ceiling the others are refined to. Ordered by their
+    // bounding circles instead, a third more sub-curves were examined.
+    let mut order: Vec<usize> = (0..searches.len()).collect();
+    order.sort_unstable_by(|&a, &b| searches[a].upper.total_cmp(&searches[b].upper));
     let mut ceiling = f64::INFINITY;
-    for (_, i) in order {
-        let b = certify_with(
-            pieces,
-            &boxes,
-            shapes[i],
-            tolerance,
-            ceiling.max(floor + tolerance),
-        );
-        ceiling = ceiling.min(b.upper);
-        out[i] = Some(b);
+    for i in order {
+        let search = &mut searches[i];
+        search.run(pieces, ceiling.max(floor + tolerance));
+        ceiling = ceiling.min(search.upper);
     }
-    out.into_iter().flatten().collect()
+    searches.iter().map(Search::bound).collect()
 }
 
-fn certify_with(
-    pieces: &[Bezier],
-    boxes: &[(Vec2, Vec2)],
-    shape: &WorldShape,
-    tolerance: f64,
-    ceiling: f64,
-) -> ObstacleBound {
-    let (center, radius) = shape.bounding_circle();
-    let mut search = Search {
-        shape,
-        center,
-        radius,
-        tolerance,
-        upper: f64::INFINITY,
-        witness: Witness {
-            piece: 0,
-            s: 0.0,
-            point: pieces[0].points[0],
-        },
-        lower: f64::INFINITY,
-        budget: BRANCH_BUDGET,
-        ceiling,
-    };
-    // Pieces nearest first: the upper bound tightens early and far pieces are
-    // then rejected by their box alone.
-    let mut order: Vec<(f64, usize)> = boxes
-        .iter()
-        .enumerate()
-        .map(|(k, (lo, hi))| ((center - center.sup(lo).inf(hi)).norm() - radius, k))
-        .collect();
-    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-    if let Some(&(_, k)) = order.first() {
-        let piece = &pieces[k];
-        search.consider(piece.points[0], k, 0.0);
-        search.consider(piece.points[piece.points.len() - 1], k, 1.0);
+impl<'a> Search<'a> {
+    /// The search on one obstacle before any refinement: the pieces that may
+    /// come nearer than the end points of the nearest piece, nearest first,
+    /// and those end points as the first upper bound.
+    fn start(
+        pieces: &[Bezier],
+        boxes: &[(Vec2, Vec2)],
+        shape: &'a WorldShape,
+        tolerance: f64,
+    ) -> Self {
+        let (center, radius) = shape.bounding_circle();
+        let order: Vec<(f64, usize)> = boxes
+            .iter()
+            .enumerate()
+            .map(|(k, (lo, hi))| ((center - center.sup(lo).inf(hi)).norm() - radius, k))
+            .collect();
+        let mut search = Search {
+            shape,
+            center,
+            radius,
+            tolerance,
+            upper: f64::INFINITY,
+            witness: Witness {
+                piece: 0,
+                s: 0.0,
+                point: pieces[0].points[0],
+            },
+            lower: f64::INFINITY,
+            budget: BRANCH_BUDGET,
+            ceiling: f64::INFINITY,
+            order,
+        };
+        let nearest = search.order.iter().min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(&(_, k)) = nearest {
+            let pts = &pieces[k].points;
+            search.consider(pts[0], k, 0.0);
+            search.consider(pts[pts.len() - 1], k, 1.0);
+        }
+        // A piece whose box is no nearer than a point already found can
+        // neither lower the bound nor improve the witness: left out.
+        let upper = search.upper;
+        search.order.retain(|&(gap, _)| gap < upper);
+        search.order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        search
     }
-    for &(box_gap, k) in &order {
-        let pts = &pieces[k].points;
-        if box_gap >= search.upper.min(search.ceiling) {
-            search.close(box_gap);
-        } else if pts.len() > MAX_POINTS {
-            // Beyond the stack arrays: bound by the hull's box alone (still rigorous).
-            search.close(box_gap.max(0.0));
-        } else {
-            search.refine(pts, k, 0.0, 1.0);
+
+    /// Refine every piece left in the order, nearest first: the upper bound
+    /// tightens early and far pieces are then rejected by their box alone.
+    fn run(&mut self, pieces: &[Bezier], ceiling: f64) {
+        self.ceiling = ceiling;
+        for (box_gap, k) in std::mem::take(&mut self.order) {
+            let pts = &pieces[k].points;
+            if box_gap >= self.upper.min(self.ceiling) {
+                self.close(box_gap);
+            } else if pts.len() > MAX_POINTS {
+                // Beyond the stack arrays: bound by the hull's box alone (still rigorous).
+                self.close(box_gap.max(0.0));
+            } else {
+                self.refine(pts, k, 0.0, 1.0);
+            }
         }
     }
-    ObstacleBound {
-        lower: search.lower.min(search.upper),
-        upper: search.upper,
-        witness: search.witness,
+
+    fn bound(&self) -> ObstacleBound {
+        ObstacleBound {
+            lower: self.lower.min(self.upper),
+            upper: self.upper,
+            witness: self.witness,
+        }
     }
 }
 
