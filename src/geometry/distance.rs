@@ -83,6 +83,22 @@ pub fn point_shape_distance(p: Vec2, shape: &WorldShape) -> f64 {
     }
 }
 
+/// True when `p` is closer than `d` to a shape. A polygon's box rejects
+/// most points before the exact distance is taken.
+pub fn point_within(p: Vec2, shape: &WorldShape, d: f64) -> bool {
+    if let WorldShape::Polygon { vertices, .. } = shape {
+        let (mut lo, mut hi) = (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY));
+        for v in vertices {
+            lo = lo.inf(v);
+            hi = hi.sup(v);
+        }
+        if point_box_distance_squared(p, (lo, hi)) >= d * d {
+            return false;
+        }
+    }
+    point_shape_distance(p, shape) < d
+}
+
 /// Distance from the segment `ab` to a shape (0 when it touches or enters it).
 pub fn segment_shape_distance(a: Vec2, b: Vec2, shape: &WorldShape) -> f64 {
     match shape {

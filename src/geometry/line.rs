@@ -79,6 +79,9 @@ impl LineFrame {
                 take(self.disc_interval(*center, radius + margin))
             }
             WorldShape::Polygon { vertices, .. } => {
+                if self.out_of_reach(vertices, margin) {
+                    return None;
+                }
                 let n = vertices.len();
                 for i in 0..n {
                     take(self.capsule_interval(vertices[i], vertices[(i + 1) % n], margin));
@@ -92,6 +95,20 @@ impl LineFrame {
             }
         }
         (lo <= hi).then_some((lo, hi))
+    }
+
+    /// True when the hull of `vertices`, and so the polygon, lies wholly
+    /// farther than `margin` to one side of the line or beyond an end of the
+    /// segment: then no point of the segment is within `margin` of it. One
+    /// projection per vertex, against three intervals per edge.
+    fn out_of_reach(&self, vertices: &[Vec2], margin: f64) -> bool {
+        let (mut lo, mut hi) = (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY));
+        for v in vertices {
+            let q = self.to_line(*v);
+            lo = lo.inf(&q);
+            hi = hi.sup(&q);
+        }
+        lo.y > margin || hi.y < -margin || lo.x > self.length + margin || hi.x < -margin
     }
 
     /// Line parameters inside the disc `(c, r)`.

@@ -23,8 +23,8 @@ pub use body_clearance::{body_clearance, body_clearance_below};
 pub use bounds::{bounding_box, point_box_distance};
 pub use curve_distance::curve_distance;
 pub use distance::{
-    closest_point, point_segment_distance, point_shape_distance, segment_segment_distance,
-    segment_shape_distance, self_intersects, shape_distance,
+    closest_point, point_segment_distance, point_shape_distance, point_within,
+    segment_segment_distance, segment_shape_distance, self_intersects, shape_distance,
 };
 pub use line::LineFrame;
 pub use shape::{Pose2, Shape, ShapeClass, WorldShape};

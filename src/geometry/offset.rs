@@ -12,18 +12,36 @@ use super::{Vec2, WorldShape, cross};
 /// Largest angle between tangents of the circumscribed arc polygons.
 const ARC_STEP: f64 = std::f64::consts::FRAC_PI_4;
 
+/// Points of the polygon circumscribed about an inflated circle.
+const CIRCLE_POINTS: usize = 16;
+
+/// The directions of the circumscribed polygon's points (at the middle of
+/// each of its sides' angles), and the cosine of half a side's angle: computed
+/// once, not at every plan.
+fn circle_directions() -> &'static ([Vec2; CIRCLE_POINTS], f64) {
+    static DIRECTIONS: std::sync::LazyLock<([Vec2; CIRCLE_POINTS], f64)> =
+        std::sync::LazyLock::new(|| {
+            let directions = std::array::from_fn(|i| {
+                let a = std::f64::consts::TAU * (i as f64 + 0.5) / CIRCLE_POINTS as f64;
+                Vec2::new(a.cos(), a.sin())
+            });
+            (
+                directions,
+                (std::f64::consts::PI / CIRCLE_POINTS as f64).cos(),
+            )
+        });
+    &DIRECTIONS
+}
+
 /// Points whose convex hull contains the `margin`-inflated convex parts of `shape`.
 ///
 /// For circles, points of the polygon circumscribed about the inflated circle.
 pub fn offset_points(shape: &WorldShape, margin: f64, out: &mut Vec<Vec2>) {
     match shape {
         WorldShape::Circle { center, radius } => {
-            let n = 16;
-            let r = (radius + margin) / (std::f64::consts::PI / n as f64).cos();
-            out.extend((0..n).map(|i| {
-                let a = std::f64::consts::TAU * (i as f64 + 0.5) / n as f64;
-                center + Vec2::new(a.cos(), a.sin()) * r
-            }));
+            let (directions, cos_half_side) = circle_directions();
+            let r = (radius + margin) / cos_half_side;
+            out.extend(directions.iter().map(|d| center + d * r));
         }
         WorldShape::Polygon { vertices, .. } => {
             let n = vertices.len();

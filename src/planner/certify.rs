@@ -175,10 +175,12 @@ impl<'a> Search<'a> {
         tolerance: f64,
     ) -> Self {
         let (center, radius) = shape.bounding_circle();
+        // Squared distances from the centre to the boxes first: a square root
+        // only for the pieces that stay.
         let order: Vec<(f64, usize)> = boxes
             .iter()
             .enumerate()
-            .map(|(k, (lo, hi))| ((center - center.sup(lo).inf(hi)).norm() - radius, k))
+            .map(|(k, (lo, hi))| ((center - center.sup(lo).inf(hi)).norm_squared(), k))
             .collect();
         let mut search = Search {
             shape,
@@ -203,9 +205,13 @@ impl<'a> Search<'a> {
             search.consider(pts[pts.len() - 1], k, 1.0);
         }
         // A piece whose box is no nearer than a point already found can
-        // neither lower the bound nor improve the witness: left out.
-        let upper = search.upper;
-        search.order.retain(|&(gap, _)| gap < upper);
+        // neither lower the bound nor improve the witness: left out (with
+        // room for rounding, so that no nearer piece is).
+        let reach = (search.upper + radius + ROUNDING).powi(2);
+        search.order.retain(|&(d2, _)| d2 < reach);
+        for entry in &mut search.order {
+            entry.0 = entry.0.sqrt() - radius;
+        }
         search.order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         search
     }

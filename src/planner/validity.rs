@@ -15,7 +15,8 @@ use super::certify::certify_all;
 use super::outcome::Infeasibility;
 use super::problem::{Bounds, PlanningProblem};
 use crate::geometry::{
-    Units, Vec2, WorldShape, point_segment_distance, point_shape_distance, segment_shape_distance,
+    Units, Vec2, WorldShape, point_segment_distance, point_shape_distance, point_within,
+    segment_shape_distance,
 };
 
 /// End points may miss x_start and x_end by this much (m): rounding only.
@@ -138,7 +139,7 @@ pub fn problem_fault(problem: &PlanningProblem, margin: f64) -> Option<Infeasibi
         let near: Vec<String> = problem
             .obstacles
             .iter()
-            .filter(|o| point_shape_distance(p, &o.shape) < margin)
+            .filter(|o| point_within(p, &o.shape, margin))
             .map(|o| o.name.clone())
             .collect();
         if !near.is_empty() {
