@@ -5,7 +5,7 @@
 //! [`segment_shape_distance`]; tests check it against an independent
 //! dense-sampling computation.
 
-use super::bounds::{box_box_distance_squared, point_box_distance_squared};
+use super::bounds::{bounding_box, box_box_distance_squared, point_box_distance_squared};
 use super::shape::{crosses_ray, edges};
 use super::{Vec2, WorldShape, cross};
 
@@ -86,15 +86,10 @@ pub fn point_shape_distance(p: Vec2, shape: &WorldShape) -> f64 {
 /// True when `p` is closer than `d` to a shape. A polygon's box rejects
 /// most points before the exact distance is taken.
 pub fn point_within(p: Vec2, shape: &WorldShape, d: f64) -> bool {
-    if let WorldShape::Polygon { vertices, .. } = shape {
-        let (mut lo, mut hi) = (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY));
-        for v in vertices {
-            lo = lo.inf(v);
-            hi = hi.sup(v);
-        }
-        if point_box_distance_squared(p, (lo, hi)) >= d * d {
-            return false;
-        }
+    if let WorldShape::Polygon { vertices, .. } = shape
+        && point_box_distance_squared(p, bounding_box(vertices)) >= d * d
+    {
+        return false;
     }
     point_shape_distance(p, shape) < d
 }

@@ -14,6 +14,7 @@
 //! [`ROUNDING`] to every eps.
 
 use super::bezier::Bezier;
+use crate::geometry::bounds::point_box_distance_squared;
 use crate::geometry::distance::point_segment_distance_squared;
 use crate::geometry::{
     Vec2, WorldShape, bounding_box, point_segment_distance, point_shape_distance,
@@ -180,7 +181,7 @@ impl<'a> Search<'a> {
         let order: Vec<(f64, usize)> = boxes
             .iter()
             .enumerate()
-            .map(|(k, (lo, hi))| ((center - center.sup(lo).inf(hi)).norm_squared(), k))
+            .map(|(k, &b)| (point_box_distance_squared(center, b), k))
             .collect();
         let mut search = Search {
             shape,

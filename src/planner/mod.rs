@@ -51,9 +51,10 @@
 //! The path is planned for the centre line; the body's width and the links'
 //! chords are covered by the margin. The radius of curvature is not enforced
 //! here: [`measure`] reports it on demand, and the controller refuses a path
-//! tighter than its body can follow (`robot::follow`'s sweep). Obstacles are passed in the order of their O0 along the line; two
-//! blocking obstacles that overlap along the line on opposite sides are
-//! chained in that order and left to certification.
+//! tighter than its body can follow (`robot::follow`'s sweep). Obstacles are
+//! passed in the order of their O0 along the line; two blocking obstacles
+//! that overlap along the line on opposite sides are chained in that order
+//! and left to certification.
 //!
 //! # Beside GTVP
 //! [`interface`] is the one trait every planner implements (the simulation
