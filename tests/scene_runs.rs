@@ -307,3 +307,70 @@ fn sudden_wall_is_listed_once_as_unavoidable_and_retreated_from_clear() {
     assert_keeps_safety(&s);
     assert!(!s.check_failures().is_empty());
 }
+
+/// The circle scene written in metres runs as the shipped one in
+/// millimetres, and its table speaks metres to a tenth of a millimetre
+/// (it printed "safety 0.0 m, path margin 0.1 m" before).
+#[test]
+fn a_scene_in_metres_runs_as_in_millimetres_and_its_table_speaks_metres() {
+    let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/snake.urdf");
+    let text = format!(
+        r#"name = "circle_in_metres"
+description = "scenes/circle.toml in metres"
+units = "m"
+duration = 40.0
+replan_period = 0.1
+dt = 0.016666666666666666
+[task]
+start = [0.0, 0.0]
+start_direction = 0.0
+end = [2.0, 0.0]
+end_direction = 0.0
+safety_distance = 0.015
+deploy_speed = 0.2
+[robot]
+urdf = {:?}
+[[obstacles]]
+name = "circle"
+shape = {{ type = "circle", radius = 0.2 }}
+x = "1"
+y = "-0.1 + 0.06*sin(π*t/20)"
+"#,
+        urdf.display().to_string()
+    );
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("scene_runs");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("circle_in_metres.toml");
+    std::fs::write(&path, text).expect("write the scene");
+    let path = path.to_str().expect("utf-8 path");
+
+    let metres = run_scene(path);
+    let millimetres = run_scene("circle");
+    assert!(
+        (metres.min_clearance.value - millimetres.min_clearance.value).abs() < 1e-6,
+        "{} m against {} m",
+        metres.min_clearance.value,
+        millimetres.min_clearance.value
+    );
+    assert_eq!(metres.contact_steps, millimetres.contact_steps);
+
+    let table = |name: &str, s: &RunSummary| {
+        let setup = Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"));
+        gtvp::export::summary::summary_table(s, &setup.scene)
+    };
+    let in_metres = table(path, &metres);
+    assert!(
+        in_metres.contains("safety 0.0150 m, path margin 0.0671 m"),
+        "{in_metres}"
+    );
+    assert!(in_metres.contains("deepest 0.00000 m"), "{in_metres}");
+    let in_millimetres = table("circle", &millimetres);
+    assert!(
+        in_millimetres.contains("safety 15.0 mm, path margin 67.1 mm"),
+        "{in_millimetres}"
+    );
+    assert!(
+        in_millimetres.contains("deepest 0.00 mm"),
+        "{in_millimetres}"
+    );
+}

@@ -123,23 +123,30 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
             summary.duration, summary.steps, summary.dt, summary.replans, summary.replan_period
         ),
     );
+    let length = |metres: f64| scene.units.length(metres);
     line(
         "min clearance",
         format!(
-            "{:.1} {u} at t = {:.2} s ({} to {}); safety {:.1} {u}, path margin {:.1} {u}",
-            summary.min_clearance.value * per_metre,
+            "{} at t = {:.2} s ({} to {}); safety {}, path margin {}",
+            length(summary.min_clearance.value),
             summary.min_clearance.t,
             summary.min_clearance_link.as_deref().unwrap_or("-"),
             summary.min_clearance_obstacle.as_deref().unwrap_or("-"),
-            summary.safety_distance * per_metre,
-            summary.margin * per_metre
+            length(summary.safety_distance),
+            length(summary.margin)
         ),
     );
+    // Key nodes to a millimetre, the deepest contact to a hundredth of one,
+    // whatever the scene's units (one decimal less and one more than a length).
+    let decimals = scene.units.decimals();
     let nodes: Vec<String> = summary
         .node_min_clearance
         .iter()
         .enumerate()
-        .map(|(i, m)| format!("d{}={:.0}@{:.1}", i + 1, m.value * per_metre, m.t))
+        .map(|(i, m)| {
+            let d = decimals - 1;
+            format!("d{}={:.d$}@{:.1}", i + 1, m.value * per_metre, m.t)
+        })
         .collect();
     for chunk in nodes.chunks(6) {
         line("key nodes (min, at s)", chunk.join("  "));
@@ -162,9 +169,10 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
     line(
         "contacts",
         format!(
-            "{} steps, at most {} pairs, deepest {:.2} {u}",
+            "{} steps, at most {} pairs, deepest {:.*} {u}",
             summary.contact_steps,
             summary.max_contacts,
+            decimals + 1,
             summary.deepest_penetration * per_metre
         ),
     );
