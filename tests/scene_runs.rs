@@ -19,6 +19,13 @@ fn assert_keeps_safety(s: &RunSummary) {
     );
 }
 
+/// No contact, no step below the safety distance (the closest one reported).
+fn assert_kept_the_distance(s: &RunSummary) {
+    assert_eq!(s.contact_steps, 0, "{}: contacts", s.scene);
+    assert_keeps_safety(s);
+    assert_eq!(s.below_safety_steps, 0, "{}", s.scene);
+}
+
 fn run_scene(name: &str) -> RunSummary {
     let setup = Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"));
     run(&setup, &RunOptions::default(), &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -206,9 +213,7 @@ fn kinked_circles_refuses_paths_the_joints_cannot_follow() {
 #[test]
 fn star_crossing_late_leaves_before_the_switch() {
     let s = run_scene("star_crossing_late");
-    assert_eq!(s.contact_steps, 0);
-    assert_keeps_safety(&s);
-    assert_eq!(s.below_safety_steps, 0);
+    assert_kept_the_distance(&s);
     assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
     assert!(s.deployed_at.is_some());
     assert_eq!(s.clamped_steps, 0);
@@ -222,9 +227,24 @@ fn star_crossing_late_leaves_before_the_switch() {
 #[test]
 fn orbit_jump_circles_deforms_when_the_retreat_would_touch() {
     let s = run_scene("orbit_jump_circles");
-    assert_eq!(s.contact_steps, 0);
-    assert_keeps_safety(&s);
-    assert_eq!(s.below_safety_steps, 0);
+    assert_kept_the_distance(&s);
+    assert_eq!(s.clamped_steps, 0);
+}
+
+/// Regression from `gtvp stress --seed 2417` (stress_tilted_2417_7): near
+/// the end of the run a circling octagon pushes the deployed body's path;
+/// a plan moves the body by 69 mm with every obstacle on its side. The
+/// retreat along the held path was forecast inside the buffer (under
+/// 20.6 mm) but above the bare safety distance, so the deformation was
+/// refused and the body retreated to 14.9 mm at t = 57.65 s. The
+/// deformation rule now judges the retreat against the same floor as
+/// every other command.
+#[test]
+fn orbiting_octagon_near_the_end_deforms_when_the_retreat_is_inside_the_buffer() {
+    let s = run_scene("orbiting_octagon_near_the_end");
+    assert_kept_the_distance(&s);
+    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert!(s.deformations >= 1, "{} deformations", s.deformations);
     assert_eq!(s.clamped_steps, 0);
 }
 
@@ -236,9 +256,7 @@ fn orbit_jump_circles_deforms_when_the_retreat_would_touch() {
 #[test]
 fn jittery_switch_polygons_retreats_without_turning_back() {
     let s = run_scene("jittery_switch_polygons");
-    assert_eq!(s.contact_steps, 0);
-    assert_keeps_safety(&s);
-    assert_eq!(s.below_safety_steps, 0);
+    assert_kept_the_distance(&s);
 }
 
 /// Regression from `gtvp stress --seed 5` (stress_l_shapes_5_53): a side
@@ -249,9 +267,7 @@ fn jittery_switch_polygons_retreats_without_turning_back() {
 #[test]
 fn brief_switch_l_shapes_is_not_lost_between_look_ahead_instants() {
     let s = run_scene("brief_switch_l_shapes");
-    assert_eq!(s.contact_steps, 0);
-    assert_keeps_safety(&s);
-    assert_eq!(s.below_safety_steps, 0);
+    assert_kept_the_distance(&s);
 }
 
 /// Regressions from `gtvp stress`: an obstacle closes in on the tip at
@@ -265,9 +281,7 @@ fn brief_switch_l_shapes_is_not_lost_between_look_ahead_instants() {
 fn closing_obstacles_are_left_along_the_fresh_path() {
     for name in ["closing_star_at_the_end", "closing_polygon_switch_ahead"] {
         let s = run_scene(name);
-        assert_eq!(s.contact_steps, 0, "{name}");
-        assert_eq!(s.below_safety_steps, 0, "{name}");
-        assert_keeps_safety(&s);
+        assert_kept_the_distance(&s);
     }
 }
 
@@ -302,9 +316,7 @@ fn sudden_wall_is_listed_once_as_unavoidable_and_retreated_from_clear() {
     assert!(e.t > 23.19 && e.t < 24.0, "{e:?}");
     assert!(e.closing_speed > 0.040 && e.closing_speed < 0.070, "{e:?}");
     assert!(e.time_to_safety < e.time_to_retract, "{e:?}");
-    assert_eq!(s.contact_steps, 0);
-    assert_eq!(s.below_safety_steps, 0);
-    assert_keeps_safety(&s);
+    assert_kept_the_distance(&s);
     assert!(!s.check_failures().is_empty());
 }
 

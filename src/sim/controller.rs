@@ -889,10 +889,15 @@ impl Controller {
         })
     }
 
-    /// Retreating along the held path from now keeps the safety distance in the forecast.
+    /// Retreating along the held path from now keeps the safety distance
+    /// (plus the buffer, the floor of every other command) in the forecast.
+    /// Against the bare safety distance, a retreat forecast between 15 mm
+    /// and the 20.6 mm floor counted as clear, a 69 mm deformation was
+    /// refused, and no command was left that kept the floor
+    /// (orbiting_octagon_near_the_end: 14.9 mm at t = 57.65 s).
     fn retreat_keeps_clear(&self) -> bool {
-        let safety = self.config.safety_distance;
-        self.foresee(&self.path, self.s_tip, (0.0, 0.0), safety).0 >= safety
+        let floor = self.config.safety_distance + self.buffer();
+        self.foresee(&self.path, self.s_tip, (0.0, 0.0), floor).0 >= floor
     }
 
     /// Take the plan: the body moves onto it over [`BLEND`] and deploys.
