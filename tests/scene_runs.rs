@@ -248,6 +248,18 @@ fn orbiting_octagon_near_the_end_deforms_when_the_retreat_is_inside_the_buffer()
     assert_eq!(s.clamped_steps, 0);
 }
 
+/// Regression from `gtvp stress --seed 31337` (stress_tilted_31337_7), once
+/// the test above's rule was in: a retreat forecast inside the buffer made
+/// a 156 mm deformation the way out, and the body came to 12.6 mm during
+/// its blend, where retreating kept 21.5 mm. Inside the buffer only
+/// deformations up to 90 mm are taken.
+#[test]
+fn large_deformation_in_the_buffer_tilted_retreats_instead() {
+    let s = run_scene("large_deformation_in_the_buffer_tilted");
+    assert_kept_the_distance(&s);
+    assert_eq!(s.deformations, 0);
+}
+
 /// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_64):
 /// the predicted switch time jumped between 0.5 s and 6 s ahead, the body
 /// alternated between retreating and deploying, and came within 13.8 mm

@@ -8,8 +8,9 @@
 //! a jump means the path switched to the other side of an obstacle through the
 //! body (an obstacle crossing the start-end line does that). A larger move
 //! with every obstacle on its side is a deformation, taken as the last way
-//! out (up to `DEFORM_LIMIT`): when the retreat would not keep the distance
-//! and the blend onto it does, on the predicted obstacles.
+//! out (up to `DEFORM_LIMIT`, `DEFORM_LIMIT_IN_BUFFER` while the retreat
+//! still keeps the bare safety distance): when the retreat would not keep
+//! the distance and the blend onto it does, on the predicted obstacles.
 //! Otherwise the
 //! body keeps its held path: it holds still while the held body stays at
 //! least `safety_distance + hold_buffer` clear of every obstacle, and else
@@ -72,6 +73,12 @@ const SLOWEST_SHARE: f64 = 0.25;
 /// retreating along the held path no longer keeps the safety distance
 /// (blended at the pace of [`JUMP_LIMIT`] per [`BLEND`]).
 const DEFORM_LIMIT: f64 = 0.25;
+/// Largest deformation (m) taken when the retreat along the held path keeps
+/// the bare safety distance but not the buffer over it in the forecast: a
+/// small shortfall does not warrant a large, fast reshaping of the body
+/// (stress_tilted_31337_7: a 156 mm deformation for a retreat forecast
+/// inside the buffer came to 12.6 mm; retreating kept 21.5 mm).
+const DEFORM_LIMIT_IN_BUFFER: f64 = 0.09;
 /// Weights of the blend at which a deformation's intermediate bodies are
 /// checked against the predicted obstacles.
 const BLEND_CHECKS: [f64; 3] = [0.25, 0.5, 0.75];
@@ -626,7 +633,12 @@ impl Controller {
 
     /// True once the tip rests at the end of an adopted path.
     pub fn deployed(&self) -> bool {
-        !self.stale && self.mode == Mode::Deploying && self.s_tip >= self.path.length() - 1e-9
+        !self.stale && self.mode == Mode::Deploying && self.at_end()
+    }
+
+    /// The tip is at the end of the held path (x_end).
+    fn at_end(&self) -> bool {
+        self.s_tip >= self.path.length() - 1e-9
     }
 
     pub fn targets(&self) -> &BodyTargets {
@@ -871,7 +883,7 @@ impl Controller {
             || self
                 .tip_at_most(&self.path, path, obstacles, margin)
                 .is_finite()
-            || self.retreat_keeps_clear()
+            || jump > self.deform_limit()
         {
             return false;
         }
@@ -889,15 +901,24 @@ impl Controller {
         })
     }
 
-    /// Retreating along the held path from now keeps the safety distance
-    /// (plus the buffer, the floor of every other command) in the forecast.
-    /// Against the bare safety distance, a retreat forecast between 15 mm
-    /// and the 20.6 mm floor counted as clear, a 69 mm deformation was
+    /// The largest deformation the retreat along the held path leaves to
+    /// take, by its forecast: none while it keeps the floor of every other
+    /// command (the safety distance plus the buffer), [`DEFORM_LIMIT`] once
+    /// it breaks the bare safety distance, and [`DEFORM_LIMIT_IN_BUFFER`]
+    /// in between. With nothing in between, a retreat forecast between
+    /// 15 mm and the 20.6 mm floor counted as clear, a 69 mm deformation was
     /// refused, and no command was left that kept the floor
     /// (orbiting_octagon_near_the_end: 14.9 mm at t = 57.65 s).
-    fn retreat_keeps_clear(&self) -> bool {
-        let floor = self.config.safety_distance + self.buffer();
-        self.foresee(&self.path, self.s_tip, (0.0, 0.0), floor).0 >= floor
+    fn deform_limit(&self) -> f64 {
+        let safety = self.config.safety_distance;
+        let retreat = self.foresee(&self.path, self.s_tip, (0.0, 0.0), safety).0;
+        if retreat < safety {
+            DEFORM_LIMIT
+        } else if retreat < safety + self.buffer() {
+            DEFORM_LIMIT_IN_BUFFER
+        } else {
+            0.0
+        }
     }
 
     /// Take the plan: the body moves onto it over [`BLEND`] and deploys.
@@ -970,7 +991,7 @@ impl Controller {
         if self.path.is_empty() {
             return self.s_tip.min(path.length());
         }
-        if self.s_tip >= self.path.length() - 1e-9 {
+        if self.at_end() {
             path.length()
         } else {
             self.s_tip.min(path.length())
@@ -1239,7 +1260,7 @@ impl Controller {
                 return outlook;
             }
             if outlook.replanning_keeps_clear {
-                let at_end = self.s_tip >= self.path.length() - 1e-9;
+                let at_end = self.at_end();
                 let s = if at_end {
                     future.length()
                 } else {
