@@ -138,14 +138,15 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
     );
     // Key nodes to a millimetre, the deepest contact to a hundredth of one,
     // whatever the scene's units (one decimal less and one more than a length).
-    let decimals = scene.units.decimals();
+    let node_decimals = scene.units.decimals() - 1;
+    let contact_decimals = scene.units.decimals() + 1;
     let nodes: Vec<String> = summary
         .node_min_clearance
         .iter()
         .enumerate()
         .map(|(i, m)| {
-            let d = decimals - 1;
-            format!("d{}={:.d$}@{:.1}", i + 1, m.value * per_metre, m.t)
+            let value = m.value * per_metre;
+            format!("d{}={value:.node_decimals$}@{:.1}", i + 1, m.t)
         })
         .collect();
     for chunk in nodes.chunks(6) {
@@ -172,7 +173,7 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
             "{} steps, at most {} pairs, deepest {:.*} {u}",
             summary.contact_steps,
             summary.max_contacts,
-            decimals + 1,
+            contact_decimals,
             summary.deepest_penetration * per_metre
         ),
     );
