@@ -248,6 +248,20 @@ fn orbiting_octagon_near_the_end_deforms_when_the_retreat_is_inside_the_buffer()
     assert_eq!(s.clamped_steps, 0);
 }
 
+/// Regression from `gtvp stress --seed 2` (stress_polygons_2_51): a polygon
+/// comes to block the line and the plan bulges round it by 140-240 mm on
+/// the same side. Refused as a jump, it sent the deployed body back as a
+/// side switch does (the tip at x_end 38 % of the time). A body at x_end
+/// holds for a refused deformation while the way out keeps the hold buffer.
+#[test]
+fn bulge_at_the_end_polygons_holds_at_x_end() {
+    let s = run_scene("bulge_at_the_end_polygons");
+    assert_kept_the_distance(&s);
+    assert_eq!(s.side_switches, 0);
+    let at_end = s.tip_at_end_fraction.unwrap_or(0.0);
+    assert!(at_end >= 0.85, "tip at x_end {at_end}");
+}
+
 /// Regression from `gtvp stress --seed 31337` (stress_tilted_31337_7), once
 /// the test above's rule was in: a retreat forecast inside the buffer made
 /// a 156 mm deformation the way out, and the body came to 12.6 mm during

@@ -16,7 +16,9 @@
 //! least `safety_distance + hold_buffer` clear of every obstacle, and else
 //! retreats along its own path (feeding backwards, follow-the-leader in
 //! reverse) until it is clear again; it redeploys as soon as a plan can be
-//! adopted. Each hold and retreat is recorded as an interval.
+//! adopted. A refused switch sends it back; a refused deformation does only
+//! while the tip is short of x_end (a body at x_end holds for it while
+//! holding is safe). Each hold and retreat is recorded as an interval.
 //!
 //! Every command keeps a way out open (a backup manoeuvre, checked on the
 //! predicted obstacles): deploying on a new plan for one replan period, or
@@ -350,6 +352,9 @@ pub struct Controller {
     commanded: Vec<f64>,
     /// Why the latest plan was not adopted.
     rejection: Option<Rejection>,
+    /// The latest plan refused as a jump keeps every obstacle near the body
+    /// on its side (a deformation, not a switch through the body).
+    jump_keeps_sides: bool,
     /// The obstacles as the controller predicts them.
     forecast: Forecast,
     /// Set by a replan: the next advance decides the mode from the forecast.
@@ -546,6 +551,7 @@ impl Controller {
             blend: None,
             commanded: Vec::new(),
             rejection: None,
+            jump_keeps_sides: false,
             forecast,
             decide: false,
             retreat_was_safe: true,
@@ -828,10 +834,14 @@ impl Controller {
         if clear < need {
             return Some(Rejection::TooClose);
         }
-        if jump > self.config.jump_limit
-            && !self.deforming_is_the_way_out(path, s_tip, jump, (obstacles, margin))
-        {
-            return Some(Rejection::Jump);
+        if jump > self.config.jump_limit {
+            self.jump_keeps_sides = jump <= DEFORM_LIMIT
+                && self
+                    .tip_at_most(&self.path, path, obstacles, margin)
+                    .is_infinite();
+            if !self.deforming_is_the_way_out(path, s_tip, jump, obstacles) {
+                return Some(Rejection::Jump);
+            }
         }
         if !followable {
             // A joint would have to bend beyond its limit somewhere along it:
@@ -875,14 +885,11 @@ impl Controller {
         path: &ArcLengthPath,
         s_tip: f64,
         jump: f64,
-        (obstacles, margin): (&[Obstacle], f64),
+        obstacles: &[Obstacle],
     ) -> bool {
-        if jump > DEFORM_LIMIT
+        if !self.jump_keeps_sides
             || self.s_tip <= 0.0
             || self.commanded.is_empty()
-            || self
-                .tip_at_most(&self.path, path, obstacles, margin)
-                .is_finite()
             || jump > self.deform_limit()
         {
             return false;
@@ -1025,7 +1032,7 @@ impl Controller {
         if self.stale {
             let decide = std::mem::take(&mut self.decide);
             let mode = match self.config.adoption {
-                Adoption::Always => self.reactive_mode(obstacles),
+                Adoption::Always => self.reactive_mode(obstacles, true),
                 Adoption::Checked if decide => self.foreseen_mode(t, obstacles),
                 Adoption::Checked => self.mode,
             };
@@ -1097,12 +1104,12 @@ impl Controller {
     /// The mode of the paper's protocol (adopt always): hold while the body
     /// is clear with room, retreat when it is not, or when the path switched
     /// sides; reacting to the present only.
-    fn reactive_mode(&self, obstacles: &[Obstacle]) -> Mode {
+    fn reactive_mode(&self, obstacles: &[Obstacle], jump_retreats: bool) -> Mode {
         let clear = body_clearance(&self.targets.realized, shapes(obstacles), self.link_radius);
         let hold = self.config.safety_distance + self.config.hold_buffer;
         match (self.rejection, self.mode) {
             _ if self.s_tip <= 0.0 => Mode::Holding,
-            (Some(Rejection::Jump), _) => Mode::Retreating,
+            (Some(Rejection::Jump), _) if jump_retreats => Mode::Retreating,
             _ if clear < hold => Mode::Retreating,
             (_, Mode::Retreating) if clear < hold + self.config.hold_buffer => Mode::Retreating,
             _ => Mode::Holding,
@@ -1114,7 +1121,9 @@ impl Controller {
     /// retreating at full speed keeps the safety distance (plus
     /// [`PREDICT_BUFFER`]) over the horizon (the way out stays open):
     /// holding is preferred, retreating next; a path on the other side (a
-    /// jump) needs the body retracted, so there retreating comes first. When
+    /// jump) needs the body retracted, so there retreating comes first (not
+    /// for a refused deformation at x_end: every obstacle stays on its
+    /// side, and the body holds while that is safe). When
     /// neither is safe, the retreat is taken while it keeps the safety
     /// distance itself (holding only postpones it), else the one with the
     /// larger predicted clearance, and the moment is recorded.
@@ -1122,11 +1131,23 @@ impl Controller {
         if self.s_tip <= 0.0 {
             return Mode::Holding;
         }
+        // A refused deformation keeps every obstacle on its side: a body at
+        // x_end need not retract for it, only keep its distance. It holds
+        // while the way out keeps the hold buffer, not only the floor: a
+        // retreat begun from rest with the way out at the floor whipped the
+        // links 15 mm nearer than forecast (stress_polygons_2_461: 6.0 mm).
+        let deformation_held =
+            self.rejection == Some(Rejection::Jump) && self.jump_keeps_sides && self.at_end();
         let wanted = match self.ahead {
             Some(a) if a.urgent && self.s_tip > a.tip_at_most => Mode::Retreating,
-            _ => self.reactive_mode(obstacles),
+            _ => self.reactive_mode(obstacles, !deformation_held),
         };
-        if wanted == Mode::Holding && self.way_out_stays_open(&self.path, self.s_tip, 0.0) {
+        let room = if deformation_held {
+            self.config.hold_buffer.max(self.buffer())
+        } else {
+            self.buffer()
+        };
+        if wanted == Mode::Holding && self.way_out_keeps(&self.path, self.s_tip, 0.0, room) {
             self.retreat_was_safe = true;
             self.safe_at = t;
             return Mode::Holding;
@@ -1173,7 +1194,12 @@ impl Controller {
     /// distance (plus [`PREDICT_BUFFER`]) in the forecast: the command
     /// leaves the way out open.
     fn way_out_stays_open(&self, path: &ArcLengthPath, s0: f64, speed: f64) -> bool {
-        let floor = self.config.safety_distance + self.buffer();
+        self.way_out_keeps(path, s0, speed, self.buffer())
+    }
+
+    /// The same with `room` (m) over the safety distance instead of the buffer.
+    fn way_out_keeps(&self, path: &ArcLengthPath, s0: f64, speed: f64, room: f64) -> bool {
+        let floor = self.config.safety_distance + room;
         self.foresee(path, s0, (speed, self.config.replan_period), floor)
             .0
             >= floor
@@ -1687,7 +1713,7 @@ mod tests {
     fn a_retracted_body_holds_and_a_deploying_body_deploys() {
         let (setup, fresh) = deployed_for(0.0);
         assert_eq!(
-            fresh.reactive_mode(&setup.scene.obstacles_at(0.0)),
+            fresh.reactive_mode(&setup.scene.obstacles_at(0.0), true),
             Mode::Holding
         );
         let (_, c) = deployed_for(3.0);
@@ -1706,22 +1732,22 @@ mod tests {
         let tip = c.targets.realized.len() - 1;
         c.rejection = Some(Rejection::Infeasible);
         let clear = disc_near(&c, tip, need + 0.01, 0.05);
-        assert_eq!(c.reactive_mode(&[clear]), Mode::Holding);
+        assert_eq!(c.reactive_mode(&[clear], true), Mode::Holding);
         let close = disc_near(&c, tip, need - 0.005, 0.05);
-        assert_eq!(c.reactive_mode(&[close]), Mode::Retreating);
+        assert_eq!(c.reactive_mode(&[close], true), Mode::Retreating);
         // Once retreating it goes on until a second buffer of room opens (hysteresis).
         c.mode = Mode::Retreating;
         let between = disc_near(&c, tip, need + HOLD_BUFFER / 2.0, 0.05);
-        assert_eq!(c.reactive_mode(&[between]), Mode::Retreating);
+        assert_eq!(c.reactive_mode(&[between], true), Mode::Retreating);
         let far = disc_near(&c, tip, need + 2.0 * HOLD_BUFFER, 0.05);
-        assert_eq!(c.reactive_mode(&[far]), Mode::Holding);
+        assert_eq!(c.reactive_mode(&[far], true), Mode::Holding);
     }
 
     #[test]
     fn a_plan_on_the_other_side_makes_the_body_retreat_however_clear_it_is() {
         let (_, mut c) = deployed_for(3.0);
         c.rejection = Some(Rejection::Jump);
-        assert_eq!(c.reactive_mode(&[]), Mode::Retreating);
+        assert_eq!(c.reactive_mode(&[], true), Mode::Retreating);
     }
 
     #[test]
