@@ -262,6 +262,18 @@ fn bulge_at_the_end_polygons_holds_at_x_end() {
     assert!(at_end >= 0.85, "tip at x_end {at_end}");
 }
 
+/// Regression from `gtvp stress --seed 31337` (stress_tilted_31337_447):
+/// 2 s before the end of the run a plan placed the body 34.7 mm from an
+/// obstacle, under the 35 mm a plan is adopted with, and was refused, while
+/// holding and retreating along the held path both went through two
+/// obstacles in the forecast; the retreat came to 12.1 mm. A plan above the
+/// floor of every command is taken when neither keeps that floor.
+#[test]
+fn close_plan_near_the_end_tilted_is_taken_over_a_retreat_through_obstacles() {
+    let s = run_scene("close_plan_near_the_end_tilted");
+    assert_kept_the_distance(&s);
+}
+
 /// Regression from `gtvp stress --seed 31337` (stress_tilted_31337_7), once
 /// the test above's rule was in: a retreat forecast inside the buffer made
 /// a 156 mm deformation the way out, and the body came to 12.6 mm during

@@ -753,8 +753,15 @@ impl Controller {
                 shapes(&problem.obstacles),
                 self.link_radius,
             );
+            // The last attempt's plan may still be taken closer than `need`
+            // (down to the floor, see `closer_plan_is_the_way_out`).
+            let enough = if attempt == MARGIN_RETRIES {
+                self.config.safety_distance + self.buffer()
+            } else {
+                need
+            };
             let followable = match self.config.adoption {
-                Adoption::Checked => clear >= need && self.followable(&path),
+                Adoption::Checked => clear >= enough && self.followable(&path),
                 Adoption::Always => true,
             };
             if (clear >= need && followable)
@@ -831,7 +838,7 @@ impl Controller {
         (obstacles, margin): (&[Obstacle], f64),
     ) -> Option<Rejection> {
         let need = self.config.safety_distance + self.config.hold_buffer;
-        if clear < need {
+        if clear < need && !self.closer_plan_is_the_way_out(clear) {
             return Some(Rejection::TooClose);
         }
         if jump > self.config.jump_limit {
@@ -906,6 +913,21 @@ impl Controller {
                 body_clearance(&body, [&shape], self.link_radius) >= floor
             })
         })
+    }
+
+    /// A plan that places the body closer than the hold buffer asks, but
+    /// above the floor of every command (the safety distance plus the
+    /// buffer), is taken when neither holding nor retreating on the held
+    /// path keeps that floor in the forecast: it is then the safer command
+    /// (the checks after this one still ask its own way out to stay open).
+    /// Refused at 34.7 mm, a plan left the body a retreat through two
+    /// obstacles (stress_tilted_31337_447: 12.1 mm at t = 58.60 s).
+    fn closer_plan_is_the_way_out(&self, clear: f64) -> bool {
+        let floor = self.config.safety_distance + self.buffer();
+        clear >= floor
+            && self.s_tip > 0.0
+            && !self.way_out_stays_open(&self.path, self.s_tip, 0.0)
+            && self.foresee(&self.path, self.s_tip, (0.0, 0.0), floor).0 < floor
     }
 
     /// The largest deformation the retreat along the held path leaves to
