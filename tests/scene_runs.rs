@@ -262,6 +262,19 @@ fn bulge_at_the_end_polygons_holds_at_x_end() {
     assert!(at_end >= 0.85, "tip at x_end {at_end}");
 }
 
+/// Regression from `gtvp stress --seed 2417` (stress_stars_2417_12): the
+/// plan moves the deployed body by 290-340 mm with every obstacle on its
+/// side. Beyond the 250 mm of a deformation it was handled as a side
+/// switch, and the body went back to 270 mm (the tip at x_end 78 % of the
+/// time). Holding at x_end does not depend on the size of the move.
+#[test]
+fn large_bulge_at_the_end_stars_holds_at_x_end() {
+    let s = run_scene("large_bulge_at_the_end_stars");
+    assert_kept_the_distance(&s);
+    let at_end = s.tip_at_end_fraction.unwrap_or(0.0);
+    assert!(at_end >= 0.95, "tip at x_end {at_end}");
+}
+
 /// Regression from `gtvp stress --seed 31337` (stress_tilted_31337_447):
 /// 2 s before the end of the run a plan placed the body 34.7 mm from an
 /// obstacle, under the 35 mm a plan is adopted with, and was refused, while

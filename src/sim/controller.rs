@@ -353,7 +353,9 @@ pub struct Controller {
     /// Why the latest plan was not adopted.
     rejection: Option<Rejection>,
     /// The latest plan refused as a jump keeps every obstacle near the body
-    /// on its side (a deformation, not a switch through the body).
+    /// on its side (a deformation, not a switch through the body), whatever
+    /// the size of the move: holding for it does not depend on the size,
+    /// taking it does (`deform_limit`).
     jump_keeps_sides: bool,
     /// The obstacles as the controller predicts them.
     forecast: Forecast,
@@ -842,10 +844,9 @@ impl Controller {
             return Some(Rejection::TooClose);
         }
         if jump > self.config.jump_limit {
-            self.jump_keeps_sides = jump <= DEFORM_LIMIT
-                && self
-                    .tip_at_most(&self.path, path, obstacles, margin)
-                    .is_infinite();
+            self.jump_keeps_sides = self
+                .tip_at_most(&self.path, path, obstacles, margin)
+                .is_infinite();
             if !self.deforming_is_the_way_out(path, s_tip, jump, obstacles) {
                 return Some(Rejection::Jump);
             }
