@@ -262,43 +262,6 @@ fn bulge_at_the_end_polygons_holds_at_x_end() {
     assert!(at_end >= 0.85, "tip at x_end {at_end}");
 }
 
-/// Regression from `gtvp stress --seed 2417` (stress_mixed_2417_49): the
-/// plan moves the deployed body by 79-108 mm with every obstacle on its
-/// side; the body held at x_end for 6.4 s until the way out ran out of
-/// room, then went the whole way back (the tip at x_end 77 % of the time).
-/// A body at x_end blends onto such a plan when the blend keeps the hold
-/// buffer.
-#[test]
-fn reshaped_at_the_end_mixed_blends_at_x_end() {
-    let s = run_scene("reshaped_at_the_end_mixed");
-    assert_kept_the_distance(&s);
-    assert!(s.deformations >= 1, "{} deformations", s.deformations);
-    let at_end = s.tip_at_end_fraction.unwrap_or(0.0);
-    assert!(at_end >= 0.95, "tip at x_end {at_end}");
-}
-
-/// Regression from `gtvp stress --seed 2` (stress_circles_2_100), found
-/// with the rule above: near the end of the run a deformation at x_end was
-/// taken on the strength of the plans ahead, they failed soon after, and
-/// the body came to 11.5 mm. A deformation taken at x_end while the held
-/// path's retreat is open leaves one open too, whatever the plans ahead say.
-#[test]
-fn deformation_near_the_end_circles_leaves_a_retreat_open() {
-    let s = run_scene("deformation_near_the_end_circles");
-    assert_kept_the_distance(&s);
-}
-
-/// Regression from `gtvp stress --seed 31337` (stress_random_polygons_31337_164),
-/// found with the rule above asked of every deformation at x_end: near the
-/// end of the run the held path's retreat was closed too, the deformation
-/// was refused and the body met an obstacle. With both closed, the plans
-/// ahead are the better bet.
-#[test]
-fn refused_deformation_near_the_end_random_polygons_keeps_the_distance() {
-    let s = run_scene("refused_deformation_near_the_end_random_polygons");
-    assert_kept_the_distance(&s);
-}
-
 /// Regression from `gtvp stress --seed 2417` (stress_stars_2417_12): the
 /// plan moves the deployed body by 290-340 mm with every obstacle on its
 /// side. Beyond the 250 mm of a deformation it was handled as a side

@@ -17,9 +17,8 @@
 //! retreats along its own path (feeding backwards, follow-the-leader in
 //! reverse) until it is clear again; it redeploys as soon as a plan can be
 //! adopted. A refused switch sends it back; a refused deformation does only
-//! while the tip is short of x_end (a body at x_end blends onto it when the
-//! blend keeps the hold buffer, and else holds for it while holding is
-//! safe). Each hold and retreat is recorded as an interval.
+//! while the tip is short of x_end (a body at x_end holds for it while
+//! holding is safe). Each hold and retreat is recorded as an interval.
 //!
 //! Every command keeps a way out open (a backup manoeuvre, checked on the
 //! predicted obstacles): deploying on a new plan for one replan period, or
@@ -864,16 +863,7 @@ impl Controller {
             // The plan ahead switches sides through the body: get out of the way first.
             return Some(Rejection::Foreseen);
         }
-        // A deformation taken at x_end while the held path's retreat is
-        // still open is a choice, not the way out: it must leave a retreat
-        // open whatever the plans ahead near the end of the run say
-        // (deformation_near_the_end_circles: 11.5 mm without). When the
-        // held path's is closed too, the plans ahead are the better bet
-        // (stress_random_polygons_31337_164: a contact without).
-        let deformed_at_end = jump > self.config.jump_limit
-            && self.at_end()
-            && self.way_out_stays_open(&self.path, self.s_tip, 0.0);
-        if (!outlook.replanning_keeps_clear || deformed_at_end)
+        if !outlook.replanning_keeps_clear
             && !self.way_out_stays_open(path, s_tip, self.config.deploy_speed)
         {
             // Neither replanning as now nor retreating after a period of
@@ -897,12 +887,7 @@ impl Controller {
     /// as the blend interpolates the joint targets, against the obstacles
     /// predicted for then. Taken whenever the blend was clear (up to 90 mm),
     /// deformations reshaped bodies onto bends where a later retreat made
-    /// the links whip (7.6 and 5.2 mm in stress_tilted_2_127 and _187). A
-    /// body at x_end is the exception: there it takes a deformation up to
-    /// [`DEFORM_LIMIT`] whenever the blend keeps the hold buffer (and the
-    /// plan leaves a retreat open, see `verdict`), as holding for it only
-    /// postponed a retreat and the whole way back
-    /// (reshaped_at_the_end_mixed: the tip at x_end 77 % of the time).
+    /// the links whip (7.6 and 5.2 mm in stress_tilted_2_127 and _187).
     fn deforming_is_the_way_out(
         &self,
         path: &ArcLengthPath,
@@ -910,23 +895,16 @@ impl Controller {
         jump: f64,
         obstacles: &[Obstacle],
     ) -> bool {
-        if !self.jump_keeps_sides || self.s_tip <= 0.0 || self.commanded.is_empty() {
-            return false;
-        }
-        // At x_end the deformation keeps the tip there (a body part-way has
-        // the retreat and redeploying); it is taken with the room a plan is
-        // adopted with, not only as the way out.
-        let (limit, room) = if self.at_end() {
-            (DEFORM_LIMIT, self.config.hold_buffer.max(self.buffer()))
-        } else {
-            (self.deform_limit(), self.buffer())
-        };
-        if jump > limit {
+        if !self.jump_keeps_sides
+            || self.s_tip <= 0.0
+            || self.commanded.is_empty()
+            || jump > self.deform_limit()
+        {
             return false;
         }
         let to = commands(&self.mapping.targets(path, s_tip));
         let total = Blend::duration(jump, self.config.jump_limit);
-        let floor = self.config.safety_distance + room;
+        let floor = self.config.safety_distance + self.buffer();
         BLEND_CHECKS.iter().all(|&x| {
             let q = Blend::mix(&self.commanded, &to, x);
             let body = self.mapping.realize(q[0], &q[1..]);
