@@ -26,6 +26,13 @@ fn assert_kept_the_distance(s: &RunSummary) {
     assert_eq!(s.below_safety_steps, 0, "{}", s.scene);
 }
 
+/// The task's share: of the time with a plan after the tip first reached
+/// x_end, at least `share` with the tip there (0 when it never got there).
+fn assert_tip_at_end_at_least(s: &RunSummary, share: f64) {
+    let at_end = s.tip_at_end_fraction.unwrap_or(0.0);
+    assert!(at_end >= share, "{}: tip at x_end {at_end}", s.scene);
+}
+
 fn run_scene(name: &str) -> RunSummary {
     let setup = Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"));
     run(&setup, &RunOptions::default(), &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -258,8 +265,7 @@ fn bulge_at_the_end_polygons_holds_at_x_end() {
     let s = run_scene("bulge_at_the_end_polygons");
     assert_kept_the_distance(&s);
     assert_eq!(s.side_switches, 0);
-    let at_end = s.tip_at_end_fraction.unwrap_or(0.0);
-    assert!(at_end >= 0.85, "tip at x_end {at_end}");
+    assert_tip_at_end_at_least(&s, 0.85);
 }
 
 /// Regression from `gtvp stress --seed 2417` (stress_stars_2417_12): the
@@ -271,8 +277,7 @@ fn bulge_at_the_end_polygons_holds_at_x_end() {
 fn large_bulge_at_the_end_stars_holds_at_x_end() {
     let s = run_scene("large_bulge_at_the_end_stars");
     assert_kept_the_distance(&s);
-    let at_end = s.tip_at_end_fraction.unwrap_or(0.0);
-    assert!(at_end >= 0.95, "tip at x_end {at_end}");
+    assert_tip_at_end_at_least(&s, 0.95);
 }
 
 /// Regression from `gtvp stress --seed 31337` (stress_tilted_31337_447):
