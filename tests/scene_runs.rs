@@ -304,6 +304,29 @@ fn large_deformation_in_the_buffer_tilted_retreats_instead() {
     assert_eq!(s.deformations, 0);
 }
 
+/// Regression from `gtvp stress --seed 9001` (stress_stars_9001_12): a star
+/// closes on a body part-way, which turned back every 0.1 s between a plan
+/// and a retreat. Each reversal whipped the links further off their targets
+/// (18.2 mm), where the forecast allowed for at most 10 mm: 14.99 mm at
+/// t = 38.30 s. The measured lag is allowed for up to 20 mm.
+#[test]
+fn whipping_reversals_stars_allows_for_the_lag_it_measures() {
+    let s = run_scene("whipping_reversals_stars");
+    assert_kept_the_distance(&s);
+    assert!(s.min_clearance.value >= 0.018, "{}", s.min_clearance.value);
+}
+
+/// Regression from `gtvp stress --seed 9001` (stress_circles_9001_30): a
+/// body retreating for a side switch blended onto a 90 mm deformation as
+/// it turned to deploy, one second before the end: 14.7 mm at t = 59.03 s.
+/// Fixed with the 20 mm lag cap above, by other decisions earlier in the
+/// run (the lag at that decision was 2.5 mm): a scene the rule did not aim at.
+#[test]
+fn deformation_after_a_retreat_circles_keeps_the_distance() {
+    let s = run_scene("deformation_after_a_retreat_circles");
+    assert_kept_the_distance(&s);
+}
+
 /// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_64):
 /// the predicted switch time jumped between 0.5 s and 6 s ahead, the body
 /// alternated between retreating and deploying, and came within 13.8 mm

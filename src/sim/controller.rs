@@ -106,9 +106,11 @@ const PREDICT_BUFFER: f64 = 0.003;
 /// of the simulated key nodes from the commanded targets, decaying by `LAG_DECAY` per
 /// step (half in about 0.6 s), at most `LAG_CAP`. The forecast places the body
 /// on its targets; on tight bends the links lag them by a few millimetres,
-/// and a fixed 3 mm buffer was measured short by up to 4 mm.
+/// and a fixed 3 mm buffer was measured short by up to 4 mm. A body turning
+/// back every replan period lags by more: 18.2 mm in whipping_reversals_stars,
+/// which a 10 mm cap hid from the forecast (14.99 mm; 20.6 mm with 20).
 const LAG_DECAY: f64 = 0.98;
-const LAG_CAP: f64 = 0.01;
+const LAG_CAP: f64 = 0.02;
 /// The forecast looks no further than this (s), however slow the retreat.
 const MAX_HORIZON: f64 = 10.0;
 /// Events for one obstacle closer together than this (s) are one event.
