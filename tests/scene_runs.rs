@@ -327,6 +327,28 @@ fn deformation_after_a_retreat_circles_keeps_the_distance() {
     assert_kept_the_distance(&s);
 }
 
+/// Regression from `gtvp stress --seed 31337` (stress_tilted_31337_197): a
+/// hold at x_end was judged with the lag of a body at rest (0.7 mm), and
+/// the retreat it ended in lagged its targets by 13 mm over a bend: 13.5 mm
+/// at t = 25.72 s. A hold allows for the lag measured in retreats.
+#[test]
+fn lagging_retreat_after_a_hold_tilted_keeps_the_distance() {
+    let s = run_scene("lagging_retreat_after_a_hold_tilted");
+    assert_kept_the_distance(&s);
+}
+
+/// Regression from `gtvp stress --seed 2417` (stress_polygons_2417_311):
+/// in the last five seconds the plans ahead alone brought the body where
+/// retreating along its path went through an obstacle. Once one plan ahead
+/// came close, the next plans were refused and the body retreated: 2.3 mm
+/// at t = 57.3 s (with the rule of the test above; without it the run's
+/// history avoided the trap). Such a body keeps following fresh plans.
+#[test]
+fn plans_alone_near_the_end_polygons_keeps_following_them() {
+    let s = run_scene("plans_alone_near_the_end_polygons");
+    assert_kept_the_distance(&s);
+}
+
 /// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_64):
 /// the predicted switch time jumped between 0.5 s and 6 s ahead, the body
 /// alternated between retreating and deploying, and came within 13.8 mm

@@ -28,7 +28,10 @@
 //! still safe, instead of waiting until the side flips with an obstacle
 //! already on its way back. Near the end of the run, plans ahead that reach
 //! the end and keep the body clear are a way out too (nothing needs a
-//! retreat after the run). A plan refused only for what is foreseen (it is
+//! retreat after the run); a body brought there by them alone keeps
+//! following fresh plans that place it with room while no retreat is
+//! foreseen safe. A hold allows for the lag measured in retreats, the
+//! motion it ends in. A plan refused only for what is foreseen (it is
 //! certified on the obstacles as they are, on the same sides) becomes the
 //! path the body holds or retreats along when retreating along the held
 //! path would come within the safety distance in the forecast and along the
@@ -368,6 +371,12 @@ pub struct Controller {
     /// with the same obstacle and none safe in between is the same approach.
     retreat_was_safe: bool,
     safe_at: f64,
+    /// The body was last moved on the strength of the plans ahead alone
+    /// (near the end of the run, no retreat checked), and no retreat has
+    /// been foreseen safe since: the plans are its way out.
+    on_plans_alone: bool,
+    /// The verdict just given admitted the plan by `plans_stay_the_way_out`.
+    followed_plans: bool,
     unavoidable: Vec<Unavoidable>,
     link_lengths_max: f64,
     body_length: f64,
@@ -390,6 +399,9 @@ pub struct Controller {
     deformations: usize,
     /// The tracking lag the forecast allows for (m; see [`LAG_DECAY`]).
     lag: f64,
+    /// The same measured while retreating, decaying only then: a hold
+    /// ends in a retreat, whose lag a body at rest does not show.
+    retreat_lag: f64,
     /// The last path whose followability was swept, and the answer.
     followability: (Vec<Vec2>, bool),
     /// The body's placements along the motions the forecasts tried last.
@@ -560,6 +572,8 @@ impl Controller {
             decide: false,
             retreat_was_safe: true,
             safe_at: f64::NEG_INFINITY,
+            on_plans_alone: false,
+            followed_plans: false,
             unavoidable: Vec::new(),
             link_lengths_max: robot.max_link_length(),
             body_length: robot.body_length(),
@@ -571,6 +585,7 @@ impl Controller {
             side_switches: 0,
             deformations: 0,
             lag: 0.0,
+            retreat_lag: 0.0,
             followability: (Vec::new(), true),
             placements: Default::default(),
             speed_limits: std::iter::once(robot.feed.velocity)
@@ -614,11 +629,23 @@ impl Controller {
             .map(|(p, q)| (p - q).norm())
             .fold(0.0, f64::max);
         self.lag = lag.min(LAG_CAP).max(self.lag * LAG_DECAY);
+        if self.mode == Mode::Retreating {
+            self.retreat_lag = lag.min(LAG_CAP).max(self.retreat_lag * LAG_DECAY);
+        }
     }
 
     /// What a command must keep over the safety distance in the forecast (m).
     fn buffer(&self) -> f64 {
         PREDICT_BUFFER + self.lag
+    }
+
+    /// The buffer a hold keeps for the retreat it ends in: the lag measured
+    /// in retreats, when larger than the present one. A body at rest lags by
+    /// about 1 mm, one retreating over a bend by up to 13, and a hold judged
+    /// with the first came to 13.5 mm in the retreat after it
+    /// (lagging_retreat_after_a_hold_tilted; 15.55 mm with this buffer).
+    fn buffer_of_a_hold(&self) -> f64 {
+        PREDICT_BUFFER + self.lag.max(self.retreat_lag)
     }
 
     /// Plans adopted although a key node moved more than the jump limit
@@ -698,7 +725,8 @@ impl Controller {
                 // Adopted on the strength of the plans ahead (near the end of
                 // the run), the retreat was not checked: a danger met later
                 // was foreseeable by retreating instead.
-                let retreat_checked = !outlook.replanning_keeps_clear;
+                let retreat_checked =
+                    !outlook.replanning_keeps_clear && !std::mem::take(&mut self.followed_plans);
                 self.adopt(&plan, path, s_tip, jump, retreat_checked);
             } else if rejection == Some(Rejection::Foreseen) && jump <= self.config.jump_limit {
                 self.refresh_held_path(&plan, path, s_tip, jump);
@@ -868,6 +896,10 @@ impl Controller {
         if !outlook.replanning_keeps_clear
             && !self.way_out_stays_open(path, s_tip, self.config.deploy_speed)
         {
+            if self.plans_stay_the_way_out(jump, clear) {
+                self.followed_plans = true;
+                return None;
+            }
             // Neither replanning as now nor retreating after a period of
             // deploying on it keeps the distance in the forecast.
             if let Some(a) = &mut self.ahead {
@@ -933,6 +965,20 @@ impl Controller {
             && self.foresee(&self.path, self.s_tip, (0.0, 0.0), floor).0 < floor
     }
 
+    /// A body brought here by the plans ahead alone, with no retreat
+    /// foreseen safe since, keeps following fresh plans that place it with
+    /// the room of adoption and move it no more than the jump limit, though
+    /// the plans ahead no longer all keep clear: its retreat was not the
+    /// way out when it came and is not now. Refused for one plan ahead that
+    /// came close, a body retreated along a path an obstacle had moved onto
+    /// (plans_alone_near_the_end_polygons: 2.3 mm at t = 57.3 s once holds
+    /// allowed for the retreat's lag; 20.7 mm with this rule).
+    fn plans_stay_the_way_out(&self, jump: f64, clear: f64) -> bool {
+        self.on_plans_alone
+            && jump <= self.config.jump_limit
+            && clear >= self.config.safety_distance + self.config.hold_buffer
+    }
+
     /// The largest deformation the retreat along the held path leaves to
     /// take, by its forecast: none while it keeps the floor of every other
     /// command (the safety distance plus the buffer), [`DEFORM_LIMIT`] once
@@ -966,6 +1012,7 @@ impl Controller {
         self.stale = false;
         self.set_mode(Mode::Deploying, None);
         self.retreat_was_safe = retreat_checked;
+        self.on_plans_alone = !retreat_checked;
         if retreat_checked {
             self.safe_at = self.now;
         }
@@ -1168,12 +1215,13 @@ impl Controller {
             _ => self.reactive_mode(obstacles, !deformation_held),
         };
         let room = if deformation_held {
-            self.config.hold_buffer.max(self.buffer())
+            self.config.hold_buffer.max(self.buffer_of_a_hold())
         } else {
-            self.buffer()
+            self.buffer_of_a_hold()
         };
         if wanted == Mode::Holding && self.way_out_keeps(&self.path, self.s_tip, 0.0, room) {
             self.retreat_was_safe = true;
+            self.on_plans_alone = false;
             self.safe_at = t;
             return Mode::Holding;
         }
@@ -1209,6 +1257,7 @@ impl Controller {
         };
         self.retreat_was_safe = retreat.0 >= safety + self.buffer();
         if self.retreat_was_safe {
+            self.on_plans_alone = false;
             self.safe_at = t;
         }
         mode
@@ -1239,7 +1288,7 @@ impl Controller {
         if ahead.urgent || self.s_tip <= ahead.tip_at_most {
             return;
         }
-        if !self.way_out_stays_open(&self.path, self.s_tip, 0.0) {
+        if !self.way_out_keeps(&self.path, self.s_tip, 0.0, self.buffer_of_a_hold()) {
             self.ahead = Some(Ahead {
                 urgent: true,
                 ..ahead
