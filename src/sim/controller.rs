@@ -723,8 +723,9 @@ impl Controller {
             };
             if rejection.is_none() {
                 // Adopted on the strength of the plans ahead (near the end of
-                // the run), the retreat was not checked: a danger met later
-                // was foreseeable by retreating instead.
+                // the run, or followed on by `plans_stay_the_way_out`), the
+                // retreat was not checked: a danger met later was
+                // foreseeable by retreating instead.
                 let retreat_checked =
                     !outlook.replanning_keeps_clear && !std::mem::take(&mut self.followed_plans);
                 self.adopt(&plan, path, s_tip, jump, retreat_checked);
@@ -1797,6 +1798,37 @@ mod tests {
             "the tip deployed {} m",
             c.tip_progress().0
         );
+    }
+
+    /// The body's key nodes `off` (m) to the side of the commanded ones.
+    fn nodes_off(c: &Controller, off: f64) -> Vec<Vec2> {
+        let (feed, joints) = c.commanded.split_first().expect("commanded");
+        let nodes = c.mapping.realize(*feed, joints);
+        nodes
+            .iter()
+            .skip(1)
+            .map(|p| p + Vec2::new(0.0, off))
+            .collect()
+    }
+
+    #[test]
+    fn a_hold_keeps_the_lag_of_retreats_after_the_lag_at_rest_has_decayed() {
+        let (_, mut c) = deployed_for(3.0);
+        c.set_mode(Mode::Retreating, Some(3.0));
+        c.observe_body(nodes_off(&c, 0.012).into_iter());
+        c.set_mode(Mode::Holding, Some(3.1));
+        for _ in 0..300 {
+            c.observe_body(nodes_off(&c, 0.0).into_iter());
+        }
+        // At rest the lag decays (0.98 per step); the retreats' stays.
+        assert!(c.buffer() < PREDICT_BUFFER + 0.0001, "{}", c.buffer());
+        let hold = c.buffer_of_a_hold();
+        assert!((hold - PREDICT_BUFFER - 0.012).abs() < 1e-9, "{hold}");
+        // A lag over the cap is allowed for up to the cap.
+        c.set_mode(Mode::Retreating, Some(3.2));
+        c.observe_body(nodes_off(&c, 0.05).into_iter());
+        assert!((c.buffer() - PREDICT_BUFFER - LAG_CAP).abs() < 1e-9);
+        assert!((c.buffer_of_a_hold() - PREDICT_BUFFER - LAG_CAP).abs() < 1e-9);
     }
 
     #[test]
