@@ -182,6 +182,10 @@ struct StressArgs {
     /// Scenes to generate.
     #[arg(long, default_value_t = 100)]
     count: usize,
+    /// Index of the first scene (stress_FAMILY_SEED_I is scene I): with
+    /// `--count 1`, one scene found failing is generated and run again alone.
+    #[arg(long, default_value_t = 0)]
+    first: usize,
     /// Seed of the generator (scene i depends on the seed and i only).
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -390,6 +394,7 @@ fn compare(args: CompareArgs) -> Result<ExitCode> {
 
 fn stress(args: StressArgs) -> Result<ExitCode> {
     let options = gtvp::stress::StressOptions {
+        first: args.first,
         count: args.count,
         seed: args.seed,
         family: args.family,
@@ -408,6 +413,13 @@ fn stress(args: StressArgs) -> Result<ExitCode> {
     }
     if options.count == 0 || options.instants == 0 {
         bail!("--count and --instants must be at least 1");
+    }
+    if options.first.checked_add(options.count).is_none() {
+        bail!(
+            "--first {} with --count {}: past the last scene index",
+            options.first,
+            options.count
+        );
     }
     let bar = FailureBar::new(options.count, "scenes", args.quiet);
     let started = std::time::Instant::now();
@@ -485,6 +497,7 @@ fn write_stress_results(
     let results = options.out.join("results.json");
     let json = serde_json::json!({
         "seed": options.seed,
+        "first": options.first,
         "count": options.count,
         "duration": options.duration,
         "instants": options.instants,

@@ -19,6 +19,7 @@ use gtvp::stress::{StressOptions, Totals, default_robot, stress};
 
 fn options(count: usize, duration: f64) -> StressOptions {
     StressOptions {
+        first: 0,
         count,
         seed: 1,
         family: None,
@@ -67,6 +68,23 @@ fn a_seeded_stress_of_100_scenes_is_complete_and_certified() {
     // switch; 14 scenes): the tip stays at x_end once there.
     assert!(t.one_class_scenes >= 10, "{t:?}");
     assert!(t.tip_at_end_one_class.is_some_and(|f| f >= 0.95), "{t:?}");
+}
+
+#[test]
+fn a_scene_run_alone_from_its_index_is_the_one_the_run_made() {
+    let short = |first, count| StressOptions {
+        first,
+        instants: 1,
+        ..options(count, 3.0)
+    };
+    let all = stress(&short(0, 3), &|_| {}).expect("stress runs");
+    let alone = stress(&short(2, 1), &|_| {}).expect("stress runs");
+    assert_eq!(alone.len(), 1);
+    let (a, b) = (&alone[0], &all[2]);
+    assert_eq!((a.index, &a.name, &a.text), (b.index, &b.name, &b.text));
+    let clearance = |o: &gtvp::stress::SceneOutcome| o.run.as_ref().map(|r| r.min_clearance);
+    assert_eq!(clearance(a), clearance(b));
+    assert!(clearance(a).is_some(), "{:?}", a.failures);
 }
 
 #[test]

@@ -44,6 +44,10 @@ pub const REFERENCE_SEEDS: [u64; 2] = [1, 2];
 /// What to generate and how to run it.
 #[derive(Debug, Clone)]
 pub struct StressOptions {
+    /// The index of the first scene: scenes `first..first + count` (scene i
+    /// is the same whatever the others, so one found failing can be run
+    /// again alone).
+    pub first: usize,
     pub count: usize,
     pub seed: u64,
     /// One family, or all in turn (scene i of family i mod 10).
@@ -169,7 +173,7 @@ pub fn stress(
             message: e.to_string(),
         })?;
     let outcomes: Vec<SceneOutcome> = pool.install(|| {
-        (0..options.count)
+        (options.first..options.first.saturating_add(options.count))
             .into_par_iter()
             .map(|i| {
                 let generated = generate(
