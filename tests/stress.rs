@@ -6,8 +6,9 @@
 //! violates its certificate under the independent dense check). Safety of
 //! the runs is asserted against the figures measured when the predictive
 //! controller landed (a ratchet: they may only improve), since the
-//! controller does not yet keep the safety distance in every scene (2 of
-//! these 100 still come below it).
+//! controller does not yet keep the safety distance in every scene of
+//! every seed (none of these 100 comes below it now; one of 500 on seed
+//! 4242 does).
 
 use std::path::PathBuf;
 
@@ -56,9 +57,10 @@ fn a_seeded_stress_of_100_scenes_is_complete_and_certified() {
     // The ratchet on the runs (seed 1, 30 s): 23 failing scenes of 100 (9
     // with contacts, 2 diverged) when the predictive controller landed; 2
     // (no contact) once every command kept a full retreat open; 1 (14.8 mm)
-    // with the deploy cap, the last-way-out deformation and the lag allowance.
+    // with the deploy cap, the last-way-out deformation and the lag allowance;
+    // none (the closest 17.7 mm) by stop 27, before and after its lag rules.
     assert_eq!(t.contact_scenes, 0, "{t:?}");
-    assert!(t.below_safety_scenes <= 1, "{t:?}");
+    assert_eq!(t.below_safety_scenes, 0, "{t:?}");
     assert!(
         t.avoidable_below_safety_scenes <= t.below_safety_scenes,
         "{t:?}"
