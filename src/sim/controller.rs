@@ -114,6 +114,13 @@ const PREDICT_BUFFER: f64 = 0.003;
 /// which a 10 mm cap hid from the forecast (14.99 mm; 20.6 mm with 20).
 const LAG_DECAY: f64 = 0.98;
 const LAG_CAP: f64 = 0.02;
+/// The lag allowed for after measuring `measured` with `held` allowed for
+/// before: the larger of the measurement (at most [`LAG_CAP`]) and the old
+/// allowance decayed by one step.
+fn lag_held(held: f64, measured: f64) -> f64 {
+    measured.min(LAG_CAP).max(held * LAG_DECAY)
+}
+
 /// The forecast looks no further than this (s), however slow the retreat.
 const MAX_HORIZON: f64 = 10.0;
 /// Events for one obstacle closer together than this (s) are one event.
@@ -628,10 +635,16 @@ impl Controller {
             .zip(commanded.iter().skip(1))
             .map(|(p, q)| (p - q).norm())
             .fold(0.0, f64::max);
-        self.lag = lag.min(LAG_CAP).max(self.lag * LAG_DECAY);
+        self.lag = lag_held(self.lag, lag);
         if self.mode == Mode::Retreating {
-            self.retreat_lag = lag.min(LAG_CAP).max(self.retreat_lag * LAG_DECAY);
+            self.retreat_lag = lag_held(self.retreat_lag, lag);
         }
+    }
+
+    /// The clearance a plan is adopted with, and a held body keeps from the
+    /// obstacles as they are: the safety distance plus the hold buffer.
+    fn adoption_floor(&self) -> f64 {
+        self.config.safety_distance + self.config.hold_buffer
     }
 
     /// What a command must keep over the safety distance in the forecast (m).
@@ -756,7 +769,7 @@ impl Controller {
     /// Plan, and place the body on the plan; ask again with a raised margin
     /// while the body on it is too close or cannot follow it.
     fn plan_and_place(&mut self, problem: &PlanningProblem) -> Placed {
-        let need = self.config.safety_distance + self.config.hold_buffer;
+        let need = self.adoption_floor();
         self.extra_margin = (self.extra_margin - MARGIN_RELAX).max(0.0);
         let mut attempt = 0;
         let mut planner_us = 0.0;
@@ -870,7 +883,7 @@ impl Controller {
         outlook: &Outlook,
         (obstacles, margin): (&[Obstacle], f64),
     ) -> Option<Rejection> {
-        let need = self.config.safety_distance + self.config.hold_buffer;
+        let need = self.adoption_floor();
         if clear < need && !self.closer_plan_is_the_way_out(clear) {
             return Some(Rejection::TooClose);
         }
@@ -975,9 +988,7 @@ impl Controller {
     /// (plans_alone_near_the_end_polygons: 2.3 mm at t = 57.3 s once holds
     /// allowed for the retreat's lag; 20.7 mm with this rule).
     fn plans_stay_the_way_out(&self, jump: f64, clear: f64) -> bool {
-        self.on_plans_alone
-            && jump <= self.config.jump_limit
-            && clear >= self.config.safety_distance + self.config.hold_buffer
+        self.on_plans_alone && jump <= self.config.jump_limit && clear >= self.adoption_floor()
     }
 
     /// The largest deformation the retreat along the held path leaves to
@@ -1179,7 +1190,7 @@ impl Controller {
     /// sides; reacting to the present only.
     fn reactive_mode(&self, obstacles: &[Obstacle], jump_retreats: bool) -> Mode {
         let clear = body_clearance(&self.targets.realized, shapes(obstacles), self.link_radius);
-        let hold = self.config.safety_distance + self.config.hold_buffer;
+        let hold = self.adoption_floor();
         match (self.rejection, self.mode) {
             _ if self.s_tip <= 0.0 => Mode::Holding,
             (Some(Rejection::Jump), _) if jump_retreats => Mode::Retreating,
