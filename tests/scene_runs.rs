@@ -349,6 +349,32 @@ fn plans_alone_near_the_end_polygons_keeps_following_them() {
     assert_kept_the_distance(&s);
 }
 
+/// Regression from `gtvp stress --seed 2417` (stress_circles_2417_310): a
+/// disc comes down onto the start-end line above a curve that runs 160 mm
+/// below it (start direction -19.8 degrees). The tick its margin region
+/// touched the line, framing it there pulled the curve 152 mm up, the
+/// deployed body held for the refused jump and then retreated: the tip at
+/// x_end 80 % of the time. The planner leaves a newcomer out while the
+/// curve without it certifies and is closer to the previous plan.
+#[test]
+fn newcomer_beside_the_tilted_curve_circles_stays_at_x_end() {
+    let s = run_scene("newcomer_beside_the_tilted_curve_circles");
+    assert_kept_the_distance(&s);
+    assert_eq!(s.side_switches, 0);
+    assert_tip_at_end_at_least(&s, 0.95);
+}
+
+/// Regression from `gtvp stress --seed 2417` (stress_stars_2417_202): the
+/// same with a star that comes to block the line beside a curve bent round
+/// the other stars; passing it moved the deployed body by 78 mm (the tip at
+/// x_end 85 % of the time, one retreat).
+#[test]
+fn newcomer_beside_the_bent_curve_stars_stays_at_x_end() {
+    let s = run_scene("newcomer_beside_the_bent_curve_stars");
+    assert_kept_the_distance(&s);
+    assert_tip_at_end_at_least(&s, 0.95);
+}
+
 /// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_64):
 /// the predicted switch time jumped between 0.5 s and 6 s ahead, the body
 /// alternated between retreating and deploying, and came within 13.8 mm

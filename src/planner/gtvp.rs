@@ -7,7 +7,12 @@
 //! 2. Step 3 (Mid) for every obstacle;
 //! 3. Steps 4-7 on every blocking obstacle alone, with the remembered sides
 //!    (Judge_Side with memory), repaired by raising k, flipping a side and
-//!    pushing control points: the paper's construction, and the fast path;
+//!    pushing control points: the paper's construction, and the fast path.
+//!    An obstacle that has just begun to block the line is also tried left
+//!    out (taken when the curve without it certifies as it is), and the
+//!    candidate closer to the previous plan is taken: with tilted start and end directions the curve
+//!    need not follow the line, and Mid's verdict on the line alone made it
+//!    jump onto the line the tick the obstacle's margin region touched it;
 //! 4. if that does not certify: the **side search**. Obstacles that cannot
 //!    be passed between (margin regions that overlap or leave a gap narrower
 //!    than twice the margin) become one group with one side; then every side
@@ -211,6 +216,8 @@ pub struct GtvpPlanner {
     params: PlannerParams,
     memory: HashMap<String, Memory>,
     previous: Option<Vec<Vec2>>,
+    /// The obstacles the previous plan passed with their feature points.
+    passed: Vec<String>,
     basis: BernsteinBasis,
     scratch: Vec<Vec2>,
     /// The guided fallback's corridor search and its seeded generator.
@@ -254,6 +261,7 @@ impl GtvpPlanner {
             params,
             memory: HashMap::new(),
             previous: None,
+            passed: Vec::new(),
             basis,
             scratch: Vec::new(),
             corridor: BaselineParams::default(),
@@ -270,6 +278,7 @@ impl GtvpPlanner {
     pub fn reset(&mut self) {
         self.memory.clear();
         self.previous = None;
+        self.passed.clear();
         self.rng = StdRng::seed_from_u64(GUIDED_SEED);
         self.route = None;
     }
@@ -350,15 +359,69 @@ impl GtvpPlanner {
     }
 
     /// Steps 4-7 on every blocking obstacle alone, from the remembered sides
-    /// and scales, with every repair (flips included).
+    /// and scales, with every repair (flips included). An obstacle that has
+    /// just begun to block the line (the previous plan did not pass it) is
+    /// also tried left out: the curve composed without it, as it is, is
+    /// taken when it certifies and is the closer to the previous plan (then
+    /// the shorter). With tilted start and end directions the curve need not
+    /// follow the line, and framing the newcomer by x_left and x_right on the
+    /// line pulled the whole curve onto the line in one tick
+    /// (stress_circles_2417_310: a 152 mm jump of a curve 200 mm clear of the
+    /// disc, which the body met by holding, then retreating). The curve left
+    /// without is not repaired: pushing its control points off the newcomer
+    /// kept it on for seconds as the obstacle came across it, 20-50 % longer
+    /// than the curve that passes it (stress_l_shapes_2_413) and at the bare
+    /// margin, and over 4 x 500 stress scenes three came below the safety
+    /// distance where none did without the rule.
     fn construct_remembered(
         &mut self,
         stage: &Stage<'_>,
         units: &[Unit],
     ) -> Result<Candidate, Shortfall> {
+        let full = self.construct_on_remembered(stage, units, stage.params.max_repairs);
+        let kept: Vec<Unit> = units
+            .iter()
+            .filter(|u| u.members.iter().any(|&i| self.was_passed(stage, i)))
+            .cloned()
+            .collect();
+        if self.previous.is_none() || kept.len() == units.len() {
+            return full;
+        }
+        let Ok(without) = self.construct_on_remembered(stage, &kept, 0) else {
+            return full;
+        };
+        let previous = self.previous_samples();
+        let key = |c: &Candidate| self.consistency_key(c, previous.as_deref());
+        match full {
+            Ok(with) if key(&with) <= key(&without) => Ok(with),
+            _ => Ok(without),
+        }
+    }
+
+    fn construct_on_remembered(
+        &mut self,
+        stage: &Stage<'_>,
+        units: &[Unit],
+        max_repairs: usize,
+    ) -> Result<Candidate, Shortfall> {
         let sides = self.remembered_sides(stage, units);
         let scales = self.remembered_scales(stage, units);
-        self.construct(stage, units, sides, scales, true, stage.params.max_repairs)
+        self.construct(stage, units, sides, scales, true, max_repairs)
+    }
+
+    fn was_passed(&self, stage: &Stage<'_>, i: usize) -> bool {
+        let name = &stage.problem.obstacles[i].name;
+        self.passed.iter().any(|n| n == name)
+    }
+
+    /// How a candidate ranks against the others: its change from the
+    /// previous plan (in steps of [`CHANGE_QUANTUM`]) first, then its length.
+    fn consistency_key(&self, c: &Candidate, previous: Option<&[Vec2]>) -> (f64, f64) {
+        let change = match previous {
+            Some(p) => curve_distance(&change_samples(&self.basis, &c.pieces), p),
+            None => 0.0,
+        };
+        ((change / CHANGE_QUANTUM).ceil(), length(&c.pieces))
     }
 
     /// Judge_Side (Algorithm 3, line 4) per unit, keeping a remembered side
@@ -576,13 +639,7 @@ impl GtvpPlanner {
             else {
                 continue;
             };
-            // Temporal consistency first (in steps of CHANGE_QUANTUM), then length.
-            let change = match &previous {
-                Some(p) => curve_distance(&change_samples(&self.basis, &c.pieces), p),
-                None => 0.0,
-            };
-            let change = (change / CHANGE_QUANTUM).ceil();
-            let key = (change, length(&c.pieces));
+            let key = self.consistency_key(&c, previous.as_deref());
             if best.as_ref().is_none_or(|(k, _)| key < *k) {
                 best = Some((key, c));
             }
@@ -690,8 +747,10 @@ impl GtvpPlanner {
             // A guided corridor is kept only from one guided plan to the next.
             self.route = None;
         }
+        self.passed.clear();
         for (i, side, scale) in &c.remember {
             let name = &c.reports[*i].name;
+            self.passed.push(name.clone());
             self.memory.insert(
                 name.clone(),
                 Memory {
@@ -1187,6 +1246,61 @@ mod tests {
         assert!(raised.is_feasible(), "{:?}", raised.infeasible);
         assert_eq!(raised.obstacles[0].side, side);
         assert!(raised.certified_clearance >= raised.margin);
+    }
+
+    #[test]
+    fn a_disc_that_begins_to_block_the_line_does_not_make_the_curve_jump() {
+        // stress_circles_2417_310's task and disc from t = 38.5 s to 51 s: the
+        // start direction points 19.8 degrees below the line, so the curve runs
+        // up to 160 mm below it, and the disc comes down onto the line from
+        // above. At 39.4 s its margin region meets the line; framing it by
+        // x_left and x_right on the line pulled the curve, then 200 mm clear
+        // of the disc, 152 mm up onto the line in one plan.
+        let params = PlannerParams {
+            margin: 0.0671,
+            ..PlannerParams::default()
+        };
+        let mut gtvp = GtvpPlanner::new(params).expect("parameters");
+        let basis = BernsteinBasis::new(gtvp.params().order, METRIC_SAMPLES);
+        let mut previous: Option<Vec<Vec2>> = None;
+        let line = LineFrame::new(Vec2::new(0.0, 0.0), Vec2::new(1.929812, -0.154343));
+        let line = line.expect("a line");
+        let mut blocking = 0;
+        for tick in 0..=125 {
+            let t = 38.5 + 0.1 * tick as f64;
+            let centre = (
+                0.707724 + 0.006408 * (t - 45.2),
+                0.224885 - 0.012954 * (t - 45.2),
+            );
+            let p = PlanningProblem::new(
+                Vec2::new(0.0, 0.0),
+                (-19.795f64).to_radians(),
+                Vec2::new(1.929812, -0.154343),
+                0.386f64.to_radians(),
+                vec![disc("o1", centre.0, centre.1, 0.285717)],
+            );
+            let plan = gtvp.plan(&p, 0.0);
+            assert!(plan.is_feasible(), "t = {t}: {:?}", plan.infeasible);
+            assert!(check_path(&plan.pieces, &p, 0.0671).is_valid(), "t = {t}");
+            blocking += usize::from(
+                mid_all(&line, &p, gtvp.params())
+                    .iter()
+                    .any(Option::is_some),
+            );
+            let samples = change_samples(&basis, &plan.pieces);
+            if let Some(before) = &previous {
+                let change = curve_distance(&samples, before);
+                assert!(
+                    change < 0.01,
+                    "t = {t}: the curve moved {change} m in one plan"
+                );
+            }
+            previous = Some(samples);
+        }
+        // From 39.4 s to 51 s the disc blocks the line and the curve keeps
+        // clear of it without passing points. At 51.2 s it no longer does,
+        // and the curve that passes the disc is 77 mm away.
+        assert_eq!(blocking, 117);
     }
 
     #[test]
