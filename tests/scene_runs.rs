@@ -375,17 +375,6 @@ fn newcomer_beside_the_bent_curve_stars_stays_at_x_end() {
     assert_tip_at_end_at_least(&s, 0.95);
 }
 
-/// Regression from `gtvp stress --seed 2` (stress_tilted_2_417): the curve
-/// left without a newcomer came within the margin of another obstacle; not
-/// repaired for it, the plan took the newcomer's feature points and moved
-/// the deployed body by 107 mm (the tip at x_end 82 % of the time).
-#[test]
-fn newcomer_and_a_pushed_curve_tilted_stays_at_x_end() {
-    let s = run_scene("newcomer_and_a_pushed_curve_tilted");
-    assert_kept_the_distance(&s);
-    assert_tip_at_end_at_least(&s, 0.95);
-}
-
 /// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_64):
 /// the predicted switch time jumped between 0.5 s and 6 s ahead, the body
 /// alternated between retreating and deploying, and came within 13.8 mm

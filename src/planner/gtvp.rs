@@ -9,8 +9,8 @@
 //!    (Judge_Side with memory), repaired by raising k, flipping a side and
 //!    pushing control points: the paper's construction, and the fast path.
 //!    An obstacle that has just begun to block the line is also tried left
-//!    out (taken when the curve without it certifies with no repair for
-//!    it), and the candidate closer to the previous plan is taken: with tilted start and end directions the curve
+//!    out (taken when the curve without it certifies as it is), and the
+//!    candidate closer to the previous plan is taken: with tilted start and end directions the curve
 //!    need not follow the line, and Mid's verdict on the line alone made it
 //!    jump onto the line the tick the obstacle's margin region touched it;
 //! 4. if that does not certify: the **side search**. Obstacles that cannot
@@ -199,16 +199,6 @@ impl RepairState {
     }
 }
 
-/// What the repairs of one construction may do: flip a unit's side
-/// (`flip`), how many rounds (`rounds`), and which obstacles they may not
-/// repair for (`unrepaired`: the curve must clear them as composed).
-#[derive(Debug, Clone, Copy)]
-struct Budget<'a> {
-    flip: bool,
-    rounds: usize,
-    unrepaired: &'a [usize],
-}
-
 /// What every stage of one plan reads.
 struct Stage<'a> {
     problem: &'a PlanningProblem,
@@ -371,35 +361,33 @@ impl GtvpPlanner {
     /// Steps 4-7 on every blocking obstacle alone, from the remembered sides
     /// and scales, with every repair (flips included). An obstacle that has
     /// just begun to block the line (the previous plan did not pass it) is
-    /// also tried left out: the curve composed without it is taken when it
-    /// certifies and is the closer to the previous plan (then the shorter).
-    /// With tilted start and end directions, or bent round other obstacles,
-    /// the curve need not follow the line, and framing the newcomer by
-    /// x_left and x_right on the line pulled the whole curve onto the line
-    /// in one tick (stress_circles_2417_310: a 152 mm jump of a curve 200 mm
-    /// clear of the disc, which the body met by holding, then retreating).
-    /// The curve left without it may be repaired for the other obstacles
-    /// (the previous plan may have needed that too), never for the newcomer:
-    /// pushing its control points off the newcomer kept it on for seconds as
-    /// the obstacle came across it, 20-50 % longer than the curve that passes
-    /// it (stress_l_shapes_2_413) and at the bare margin, and over 4 x 500
-    /// stress scenes three came below the safety distance where none did
-    /// without the rule.
+    /// also tried left out: the curve composed without it, as it is, is
+    /// taken when it certifies and is the closer to the previous plan (then
+    /// the shorter). With tilted start and end directions the curve need not
+    /// follow the line, and framing the newcomer by x_left and x_right on the
+    /// line pulled the whole curve onto the line in one tick
+    /// (stress_circles_2417_310: a 152 mm jump of a curve 200 mm clear of the
+    /// disc, which the body met by holding, then retreating). The curve left
+    /// without is not repaired: pushing its control points off the newcomer
+    /// kept it on for seconds as the obstacle came across it, 20-50 % longer
+    /// than the curve that passes it (stress_l_shapes_2_413) and at the bare
+    /// margin, and over 4 x 500 stress scenes three came below the safety
+    /// distance where none did without the rule.
     fn construct_remembered(
         &mut self,
         stage: &Stage<'_>,
         units: &[Unit],
     ) -> Result<Candidate, Shortfall> {
-        let full = self.construct_on_remembered(stage, units, &[]);
-        let (kept, left_out): (Vec<&Unit>, Vec<&Unit>) = units
+        let full = self.construct_on_remembered(stage, units, stage.params.max_repairs);
+        let kept: Vec<Unit> = units
             .iter()
-            .partition(|u| u.members.iter().any(|&i| self.was_passed(stage, i)));
-        if self.previous.is_none() || left_out.is_empty() {
+            .filter(|u| u.members.iter().any(|&i| self.was_passed(stage, i)))
+            .cloned()
+            .collect();
+        if self.previous.is_none() || kept.len() == units.len() {
             return full;
         }
-        let kept: Vec<Unit> = kept.into_iter().cloned().collect();
-        let left_out: Vec<usize> = left_out.iter().flat_map(|u| u.members.clone()).collect();
-        let Ok(without) = self.construct_on_remembered(stage, &kept, &left_out) else {
+        let Ok(without) = self.construct_on_remembered(stage, &kept, 0) else {
             return full;
         };
         let previous = self.previous_samples();
@@ -414,16 +402,11 @@ impl GtvpPlanner {
         &mut self,
         stage: &Stage<'_>,
         units: &[Unit],
-        unrepaired: &[usize],
+        max_repairs: usize,
     ) -> Result<Candidate, Shortfall> {
         let sides = self.remembered_sides(stage, units);
         let scales = self.remembered_scales(stage, units);
-        let budget = Budget {
-            flip: true,
-            rounds: stage.params.max_repairs,
-            unrepaired,
-        };
-        self.construct(stage, units, sides, scales, budget)
+        self.construct(stage, units, sides, scales, true, max_repairs)
     }
 
     fn was_passed(&self, stage: &Stage<'_>, i: usize) -> bool {
@@ -486,14 +469,14 @@ impl GtvpPlanner {
         units: &[Unit],
         sides: Vec<Side>,
         scales: Vec<f64>,
-        budget: Budget<'_>,
+        flip: bool,
+        max_repairs: usize,
     ) -> Result<Candidate, Shortfall> {
         let (problem, p) = (stage.problem, stage.params);
         let n = problem.obstacles.len();
         let unit_of = unit_index(units, n);
-        let flip = budget.flip;
         let mut state = RepairState::new(sides, scales);
-        for iteration in 0..=budget.rounds {
+        for iteration in 0..=max_repairs {
             let Some((groups, spline)) = self.compose(stage, units, &state, flip, iteration == 0)
             else {
                 return Err(Shortfall {
@@ -525,8 +508,7 @@ impl GtvpPlanner {
                     clearance,
                 });
             }
-            let unrepairable = violators.iter().any(|i| budget.unrepaired.contains(i));
-            if iteration == budget.rounds || !inside || unrepairable {
+            if iteration == max_repairs || !inside {
                 return Err(Shortfall {
                     violators,
                     clearance,
@@ -653,12 +635,8 @@ impl GtvpPlanner {
                     sides[u] = sides[u].opposite();
                 }
             }
-            let budget = Budget {
-                flip: false,
-                rounds: SEARCH_REPAIRS,
-                unrepaired: &[],
-            };
-            let Ok(c) = self.construct(stage, &units, sides, scales.clone(), budget) else {
+            let Ok(c) = self.construct(stage, &units, sides, scales.clone(), false, SEARCH_REPAIRS)
+            else {
                 continue;
             };
             let key = self.consistency_key(&c, previous.as_deref());
