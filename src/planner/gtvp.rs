@@ -67,6 +67,15 @@ pub const MAX_SEARCH_UNITS: usize = 5;
 /// Candidates of the side search whose change from the previous plan differs
 /// by less than this (m) count as equally consistent; the shorter wins.
 const CHANGE_QUANTUM: f64 = 0.01;
+/// A curve that leaves out an obstacle that has just begun to block the line
+/// is taken only while it is at most this many times as long as the one that
+/// passes it: the consistency it buys is for a curve that keeps clear of the
+/// newcomer where it was, not for a detour. Written against curves pushed off
+/// the newcomer, which wound round it (stress_l_shapes_2_413: 20-50 % longer,
+/// then a 265 mm jump with the body deployed against the obstacle); it also
+/// decides stress_blocked_2417_288 with the curve unrepaired (19.2 mm with
+/// it, 0.1 mm at the end of the run without).
+const LEFT_OUT_STRETCH: f64 = 1.1;
 /// Repairs (raising k, pushing points) per side assignment in the search.
 const SEARCH_REPAIRS: usize = 4;
 /// The guided corridor searches: extra clearance (m) over the margin, which
@@ -393,7 +402,12 @@ impl GtvpPlanner {
         let previous = self.previous_samples();
         let key = |c: &Candidate| self.consistency_key(c, previous.as_deref());
         match full {
-            Ok(with) if key(&with) <= key(&without) => Ok(with),
+            Ok(with)
+                if key(&with) <= key(&without)
+                    || length(&without.pieces) > LEFT_OUT_STRETCH * length(&with.pieces) =>
+            {
+                Ok(with)
+            }
             _ => Ok(without),
         }
     }
