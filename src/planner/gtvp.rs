@@ -9,10 +9,11 @@
 //!    (Judge_Side with memory), repaired by raising k, flipping a side and
 //!    pushing control points: the paper's construction, and the fast path.
 //!    An obstacle that has just begun to block the line is also tried left
-//!    out (taken when the curve without it certifies as it is), and the
-//!    candidate closer to the previous plan is taken: with tilted start and end directions the curve
-//!    need not follow the line, and Mid's verdict on the line alone made it
-//!    jump onto the line the tick the obstacle's margin region touched it;
+//!    out (taken when the curve without it certifies as it is and is at most
+//!    10 % longer), and the candidate closer to the previous plan is taken:
+//!    with tilted start and end directions the curve need not follow the
+//!    line, and Mid's verdict on the line alone made it jump onto the line
+//!    the tick the obstacle's margin region touched it;
 //! 4. if that does not certify: the **side search**. Obstacles that cannot
 //!    be passed between (margin regions that overlap or leave a gap narrower
 //!    than twice the margin) become one group with one side; then every side
@@ -371,10 +372,11 @@ impl GtvpPlanner {
     /// and scales, with every repair (flips included). An obstacle that has
     /// just begun to block the line (the previous plan did not pass it) is
     /// also tried left out: the curve composed without it, as it is, is
-    /// taken when it certifies and is the closer to the previous plan (then
-    /// the shorter). With tilted start and end directions the curve need not
-    /// follow the line, and framing the newcomer by x_left and x_right on the
-    /// line pulled the whole curve onto the line in one tick
+    /// taken when it certifies, is the closer to the previous plan (then the
+    /// shorter) and is at most [`LEFT_OUT_STRETCH`] times as long. With
+    /// tilted start and end directions the curve need not follow the line,
+    /// and framing the newcomer by x_left and x_right on the line pulled the
+    /// whole curve onto the line in one tick
     /// (stress_circles_2417_310: a 152 mm jump of a curve 200 mm clear of the
     /// disc, which the body met by holding, then retreating). The curve left
     /// without is not repaired: pushing its control points off the newcomer
@@ -1277,8 +1279,8 @@ mod tests {
         let mut gtvp = GtvpPlanner::new(params).expect("parameters");
         let basis = BernsteinBasis::new(gtvp.params().order, METRIC_SAMPLES);
         let mut previous: Option<Vec<Vec2>> = None;
-        let line = LineFrame::new(Vec2::new(0.0, 0.0), Vec2::new(1.929812, -0.154343));
-        let line = line.expect("a line");
+        let (start, end) = (Vec2::new(0.0, 0.0), Vec2::new(1.929812, -0.154343));
+        let line = LineFrame::new(start, end).expect("a line");
         let mut blocking = 0;
         for tick in 0..=125 {
             let t = 38.5 + 0.1 * tick as f64;
@@ -1287,9 +1289,9 @@ mod tests {
                 0.224885 - 0.012954 * (t - 45.2),
             );
             let p = PlanningProblem::new(
-                Vec2::new(0.0, 0.0),
+                start,
                 (-19.795f64).to_radians(),
-                Vec2::new(1.929812, -0.154343),
+                end,
                 0.386f64.to_radians(),
                 vec![disc("o1", centre.0, centre.1, 0.285717)],
             );
