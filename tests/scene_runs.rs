@@ -33,6 +33,35 @@ fn assert_tip_at_end_at_least(s: &RunSummary, share: f64) {
     assert!(at_end >= share, "{}: tip at x_end {at_end}", s.scene);
 }
 
+/// Every shipped scene names its robot relative to its own file, so a clone
+/// anywhere runs it (four written by `gtvp stress` named the absolute path
+/// of the machine they were found on).
+#[test]
+fn shipped_scenes_name_their_robot_relative_to_themselves() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut scenes = 0;
+    for entry in std::fs::read_dir(&dir).expect("scenes/").flatten() {
+        let path = entry.path();
+        if path.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).expect("a scene");
+        let scene: toml::Table = toml::from_str(&text).expect("a TOML scene");
+        let urdf = scene
+            .get("robot")
+            .and_then(|r| r.get("urdf"))
+            .and_then(|u| u.as_str())
+            .unwrap_or_else(|| panic!("{}: no [robot] urdf", path.display()));
+        assert!(
+            std::path::Path::new(urdf).is_relative() && dir.join(urdf).is_file(),
+            "{}: urdf = {urdf:?}",
+            path.display()
+        );
+        scenes += 1;
+    }
+    assert!(scenes >= 30, "{scenes} scenes");
+}
+
 fn run_scene(name: &str) -> RunSummary {
     let setup = Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"));
     run(&setup, &RunOptions::default(), &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))

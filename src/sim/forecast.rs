@@ -171,13 +171,13 @@ impl Forecast {
         }
     }
 
-    /// The obstacle `i` as predicted `tau` seconds after the last observation.
     /// Obstacle `i`'s shape `tau` seconds ahead, or `now` when it has not
     /// been observed yet.
     pub fn shape_or(&self, i: usize, tau: f64, now: &WorldShape) -> WorldShape {
         self.shape_at(i, tau).unwrap_or_else(|| now.clone())
     }
 
+    /// The obstacle `i` as predicted `tau` seconds after the last observation.
     pub fn shape_at(&self, i: usize, tau: f64) -> Option<WorldShape> {
         match &self.0 {
             Source::Observed { tracks } => tracks.get(i).map(|tr| tr.predict(tau)),
