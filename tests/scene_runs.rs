@@ -378,6 +378,17 @@ fn plans_alone_near_the_end_polygons_keeps_following_them() {
     assert_kept_the_distance(&s);
 }
 
+/// Regression from `gtvp stress --seed 4242` (stress_blocked_4242_48): a
+/// 240 mm deformation, blended over 0.8 s, was replaced a tick later by a
+/// 6 mm move blended over 0.1 s, which squeezed the rest of the deformation
+/// into it: the links whipped up to 62 mm off their targets, 12.1 mm at
+/// t = 14.67 s. A new blend covers what the old one had left, at its pace.
+#[test]
+fn blend_replaced_mid_way_blocked_keeps_the_distance() {
+    let s = run_scene("blend_replaced_mid_way_blocked");
+    assert_kept_the_distance(&s);
+}
+
 /// Regression from `gtvp stress --seed 2417` (stress_circles_2417_310): a
 /// disc comes down onto the start-end line above a curve that runs 160 mm
 /// below it (start direction -19.8 degrees). The tick its margin region

@@ -36,7 +36,8 @@
 //! path the body holds or retreats along when retreating along the held
 //! path would come within the safety distance in the forecast and along the
 //! plan would not come closer: a retreat does not follow a path the
-//! obstacles have moved onto. When a side switch through the body is foreseen
+//! obstacles have moved onto. A plan adopted during a blend takes over the
+//! blend's rest at a steady pace. When a side switch through the body is foreseen
 //! and the way out closes, or retracting behind it becomes urgent, the
 //! retreat is committed: no plan is adopted until the tip is behind the
 //! switch. Before that, the tip deploys only as far as it can get back from
@@ -84,6 +85,9 @@ const DEFORM_LIMIT: f64 = 0.25;
 /// (stress_tilted_31337_7: a 156 mm deformation for a retreat forecast
 /// inside the buffer came to 12.6 mm; retreating kept 21.5 mm).
 const DEFORM_LIMIT_IN_BUFFER: f64 = 0.09;
+/// A blend with more than this (m) of its move to come is under way: a new
+/// blend takes it over at a steady pace ([`Blend`]).
+const UNDER_WAY: f64 = 0.001;
 /// Weights of the blend at which a deformation's intermediate bodies are
 /// checked against the predicted obstacles.
 const BLEND_CHECKS: [f64; 3] = [0.25, 0.5, 0.75];
@@ -415,12 +419,16 @@ pub struct Controller {
     placements: std::cell::RefCell<Placements>,
 }
 
-/// A smoothstep from the joint targets (feed first) commanded when a path
-/// was adopted to the new path's, over `total` seconds, `left` of them to go.
+/// A move from the joint targets (feed first) commanded when a path was
+/// adopted to the new path's, over `total` seconds, `left` of them to go;
+/// `jump` is the largest key-node move it covers (m). A smoothstep, or at a
+/// constant pace when it takes over a blend still under way (`steady`).
 struct Blend {
     from: Vec<f64>,
     left: f64,
     total: f64,
+    jump: f64,
+    steady: bool,
 }
 
 impl Blend {
@@ -430,12 +438,41 @@ impl Blend {
         BLEND * (jump / jump_limit).max(1.0)
     }
 
-    /// The targets (feed first) a share `x` (0..1) of the way from `from`
-    /// to `to`: a smoothstep, no velocity jump at either end.
-    fn mix(from: &[f64], to: &[f64], x: f64) -> Vec<f64> {
+    /// The weight of the target a share `x` (0..1) of the way: a
+    /// smoothstep, no velocity jump at either end.
+    fn weight(x: f64) -> f64 {
         let x = x.clamp(0.0, 1.0);
-        let w = x * x * (3.0 - 2.0 * x);
+        x * x * (3.0 - 2.0 * x)
+    }
+
+    /// The targets (feed first) a share `x` (0..1) of the smoothstep from
+    /// `from` to `to`.
+    fn mix(from: &[f64], to: &[f64], x: f64) -> Vec<f64> {
+        Self::mixed(from, to, Self::weight(x))
+    }
+
+    fn mixed(from: &[f64], to: &[f64], w: f64) -> Vec<f64> {
         from.iter().zip(to).map(|(a, b)| a + (b - a) * w).collect()
+    }
+
+    /// The share of the move done.
+    fn done(&self) -> f64 {
+        let x = 1.0 - self.left / self.total;
+        if self.steady {
+            x.clamp(0.0, 1.0)
+        } else {
+            Self::weight(x)
+        }
+    }
+
+    /// The targets now, on the way from `from` to `to`.
+    fn now(&self, to: &[f64]) -> Vec<f64> {
+        Self::mixed(&self.from, to, self.done())
+    }
+
+    /// The part of the move still to come (m).
+    fn move_left(&self) -> f64 {
+        self.jump * (1.0 - self.done())
     }
 }
 
@@ -1068,11 +1105,24 @@ impl Controller {
         // move, at the same pace) instead of in one step.
         self.deformations += usize::from(jump > self.config.jump_limit);
         if jump > 0.0 && !self.commanded.is_empty() {
-            let total = Blend::duration(jump, self.config.jump_limit);
+            // `jump` counts from the held path's targets, not from the
+            // blended body: a blend under way still has its rest to cover,
+            // at its pace. Squeezed into the new blend's 0.1 s, the rest of
+            // a 240 mm deformation whipped links 62 mm off their targets
+            // (stress_blocked_4242_48: 12.1 mm at t = 14.67 s). It goes on
+            // at a steady pace: a smoothstep begun anew every replan moves
+            // little in its first period, and a body whose plans drifted
+            // 10 mm a period fell 260 mm behind them (touching an obstacle
+            // in stress_random_polygons_4242_184).
+            let rest = self.blend.as_ref().map_or(0.0, Blend::move_left);
+            let moved = jump + rest;
+            let total = Blend::duration(moved, self.config.jump_limit);
             self.blend = Some(Blend {
                 from: self.commanded.clone(),
                 left: total,
                 total,
+                jump: moved,
+                steady: rest > UNDER_WAY,
             });
         }
     }
@@ -1165,10 +1215,10 @@ impl Controller {
         let (s_tip, targets) = self.governed(&self.path, from, s_before, self.s_tip, dt);
         self.s_tip = s_tip;
         let mut q = commands(&targets);
-        if let Some(Blend { from, left, total }) = &mut self.blend {
-            *left -= dt;
-            q = Blend::mix(from, &q, 1.0 - *left / *total);
-            if *left <= 0.0 {
+        if let Some(blend) = &mut self.blend {
+            blend.left -= dt;
+            q = blend.now(&q);
+            if blend.left <= 0.0 {
                 self.blend = None;
             }
         }
@@ -1792,6 +1842,31 @@ mod tests {
                 "{} instants at {now}",
                 taus.len()
             );
+        }
+    }
+
+    /// A blend a quarter of the way through has the smoothstep's rest of its
+    /// move to come (a steady one three quarters), the whole move at its
+    /// start and nothing at its end: a blend that replaces it covers that
+    /// rest too.
+    #[test]
+    fn a_blend_part_way_has_the_rest_of_its_move_left() {
+        let blend = |left: f64, steady: bool| Blend {
+            from: vec![0.0],
+            left,
+            total: 0.8,
+            jump: 0.24,
+            steady,
+        };
+        assert!((blend(0.6, false).move_left() - 0.24 * (1.0 - 0.15625)).abs() < 1e-12);
+        assert!((blend(0.6, false).now(&[1.0])[0] - 0.15625).abs() < 1e-12);
+        // Taking over a blend under way, at a steady pace.
+        assert!((blend(0.6, true).move_left() - 0.24 * 0.75).abs() < 1e-12);
+        assert!((blend(0.6, true).now(&[1.0])[0] - 0.25).abs() < 1e-12);
+        for steady in [false, true] {
+            assert!((blend(0.8, steady).move_left() - 0.24).abs() < 1e-12);
+            assert!(blend(0.0, steady).move_left().abs() < 1e-12);
+            assert!(blend(-0.01, steady).move_left().abs() < 1e-12);
         }
     }
 
