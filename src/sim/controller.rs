@@ -32,7 +32,8 @@
 //! following fresh plans that place it with room while no retreat is
 //! foreseen safe. A hold allows for the lag measured in retreats, the
 //! motion it ends in. A plan refused only for what is foreseen (it is
-//! certified on the obstacles as they are, on the same sides) becomes the
+//! certified on the obstacles as they are, on the same sides; a move beyond
+//! the jump limit only when it passed as a deformation) becomes the
 //! path the body holds or retreats along when retreating along the held
 //! path would come within the safety distance in the forecast and along the
 //! plan would not come closer: a retreat does not follow a path the
@@ -373,6 +374,9 @@ pub struct Controller {
     /// the size of the move: holding for it does not depend on the size,
     /// taking it does (`deform_limit`).
     jump_keeps_sides: bool,
+    /// The plan just judged moves the body beyond the jump limit and passed
+    /// as a deformation (`deforming_is_the_way_out`).
+    deformation_clear: bool,
     /// The obstacles as the controller predicts them.
     forecast: Forecast,
     /// Set by a replan: the next advance decides the mode from the forecast.
@@ -612,6 +616,7 @@ impl Controller {
             commanded: Vec::new(),
             rejection: None,
             jump_keeps_sides: false,
+            deformation_clear: false,
             forecast,
             decide: false,
             retreat_was_safe: true,
@@ -779,7 +784,9 @@ impl Controller {
                 let retreat_checked =
                     !outlook.replanning_keeps_clear && !std::mem::take(&mut self.followed_plans);
                 self.adopt(&plan, path, s_tip, jump, retreat_checked);
-            } else if rejection == Some(Rejection::Foreseen) && jump <= self.config.jump_limit {
+            } else if rejection == Some(Rejection::Foreseen)
+                && (jump <= self.config.jump_limit || self.deformation_clear)
+            {
                 self.refresh_held_path(&plan, path, s_tip, jump);
             }
         }
@@ -924,6 +931,7 @@ impl Controller {
         if clear < need && !self.closer_plan_is_the_way_out(clear) {
             return Some(Rejection::TooClose);
         }
+        self.deformation_clear = false;
         if jump > self.config.jump_limit {
             self.jump_keeps_sides = self
                 .tip_at_most(&self.path, path, obstacles, margin)
@@ -931,6 +939,7 @@ impl Controller {
             if !self.deforming_is_the_way_out(path, s_tip, jump, obstacles) {
                 return Some(Rejection::Jump);
             }
+            self.deformation_clear = true;
         }
         if !followable {
             // A joint would have to bend beyond its limit somewhere along it:
@@ -1069,7 +1078,10 @@ impl Controller {
 
     /// A plan refused only for what is foreseen is still certified on the
     /// obstacles as they are, clear of the body, followable and on the held
-    /// path's sides (no jump). When retreating along the held path would
+    /// path's sides (no jump, or a deformation whose blend keeps the
+    /// distance: stress_stars_4242_342 retreated for a switch ahead along a
+    /// path a star had moved onto, 6.3 mm; along the deformed plan, 10.4
+    /// mm). When retreating along the held path would
     /// come within the safety distance (plus the buffer) in the forecast,
     /// and retreating along the plan would come no closer, the plan becomes
     /// the held path: the body holds or retreats along it instead of along
