@@ -96,6 +96,25 @@ fn nan_size_is_refused() {
     assert!(e.contains("nan_width.toml:22:9: obstacle `rectangle`, field `shape`: `width` must be a positive number"), "{e}");
 }
 
+/// Found by the fuzz test: an L 1e-300 mm thick passed the load and reached
+/// the collider's triangulation with no area.
+#[test]
+fn a_shape_thinner_than_a_micrometre_is_refused() {
+    let p = scene_with("thin_width.toml", "width = 300.0", "width = 1e-300");
+    let e = plan_fails(&p);
+    assert!(e.contains("thin_width.toml:22:9: obstacle `rectangle`, field `shape`: `width` must be at least 0.001 mm"), "{e}");
+    let p = scene_with(
+        "thin_polygon.toml",
+        "type = \"rectangle\", width = 300.0, height = 200.0",
+        "type = \"polygon\", vertices = [[0.0, 0.0], [300.0, 0.0], [300.0, 1e-9]]",
+    );
+    let e = plan_fails(&p);
+    assert!(
+        e.contains("field `shape`: the polygon has no area (less than 0.001 mm squared)"),
+        "{e}"
+    );
+}
+
 #[test]
 fn lowercase_pi_gets_a_hint() {
     let p = scene_with("pi.toml", "x = \"1000\"", "x = \"1000*sin(pi*t)\"");

@@ -30,6 +30,12 @@ use crate::planner::{
 /// workspace is not a manipulator's, and it keeps the work of a plan bounded.
 pub const MAX_LENGTH: f64 = 1000.0;
 
+/// Smallest length of an obstacle's shape (m), and the square root of the
+/// smallest polygon area: a collider of a thinner shape is degenerate (an L
+/// 1e-300 mm thick, from the fuzz test, reached the triangulation with no
+/// area).
+pub const MIN_SHAPE_LENGTH: f64 = 1e-6;
+
 /// Most obstacles a scene may have.
 pub const MAX_OBSTACLES: usize = 1000;
 /// Most polygon vertices over all of a scene's obstacles (a circle counts
@@ -268,8 +274,13 @@ impl Loader<'_> {
 
     /// [`MAX_LENGTH`] in the scene's units, for messages.
     fn max_length(&self, to_si: f64) -> String {
+        Self::in_units(MAX_LENGTH, to_si)
+    }
+
+    /// A length of `metres` in the scene's units, for messages.
+    fn in_units(metres: f64, to_si: f64) -> String {
         let unit = if to_si == 1.0 { "m" } else { "mm" };
-        format!("{} {unit}", MAX_LENGTH / to_si)
+        format!("{} {unit}", metres / to_si)
     }
 
     /// A positive length in scene units, at most [`MAX_LENGTH`], in metres.
@@ -673,6 +684,11 @@ impl Loader<'_> {
                     "`{what}` must be at most {}",
                     self.max_length(to_si)
                 )))
+            } else if x * to_si < MIN_SHAPE_LENGTH {
+                Err(bad(format!(
+                    "`{what}` must be at least {}",
+                    Self::in_units(MIN_SHAPE_LENGTH, to_si)
+                )))
             } else {
                 Ok(x * to_si)
             }
@@ -746,8 +762,11 @@ impl Loader<'_> {
                     .iter()
                     .map(|[x, y]| Vec2::new(x * to_si, y * to_si))
                     .collect();
-                if crate::geometry::shape::signed_area(&pts).abs() <= 0.0 {
-                    return Err(bad("the polygon has no area".into()));
+                if crate::geometry::shape::signed_area(&pts).abs() < MIN_SHAPE_LENGTH.powi(2) {
+                    return Err(bad(format!(
+                        "the polygon has no area (less than {} squared)",
+                        Self::in_units(MIN_SHAPE_LENGTH, to_si)
+                    )));
                 }
                 if crate::geometry::self_intersects(&pts) {
                     return Err(bad("the polygon's edges cross each other".into()));
