@@ -415,6 +415,20 @@ fn newcomer_beside_the_bent_curve_stars_stays_at_x_end() {
     assert_tip_at_end_at_least(&s, 0.95);
 }
 
+/// Regression from `gtvp stress --seed 2` (stress_l_shapes_2_393): two
+/// points of an L shape's passing chain leave its hull, and the plan on the
+/// same side moves the body at x_end by 31.5 mm. Refused as a jump (over
+/// 30 mm), the body held, then retreated, twice: the tip at x_end 75 % of
+/// the time. A body at x_end blends onto a same-side move up to 60 mm
+/// while the retreat keeps the floor of every command.
+#[test]
+fn vertex_leaving_the_hull_l_shapes_blends_at_x_end() {
+    let s = run_scene("vertex_leaving_the_hull_l_shapes");
+    assert_kept_the_distance(&s);
+    assert_eq!(s.side_switches, 0);
+    assert_tip_at_end_at_least(&s, 0.95);
+}
+
 /// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_64):
 /// the predicted switch time jumped between 0.5 s and 6 s ahead, the body
 /// alternated between retreating and deploying, and came within 13.8 mm

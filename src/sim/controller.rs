@@ -7,10 +7,13 @@
 //! body onto it does not make any key node jump by more than `jump_limit`;
 //! a jump means the path switched to the other side of an obstacle through the
 //! body (an obstacle crossing the start-end line does that). A larger move
-//! with every obstacle on its side is a deformation, taken as the last way
-//! out (up to `DEFORM_LIMIT`, `DEFORM_LIMIT_IN_BUFFER` while the retreat
-//! still keeps the bare safety distance): when the retreat would not keep
-//! the distance and the blend onto it does, on the predicted obstacles.
+//! with every obstacle on its side is a deformation, blended onto when the
+//! blend keeps the distance on the predicted obstacles: as the last way out
+//! when the retreat would not keep it (up to `DEFORM_LIMIT`;
+//! `DEFORM_LIMIT_IN_BUFFER` while the retreat still keeps the bare safety
+//! distance), and, for a body at x_end, up to `DEFORM_LIMIT_AT_END` (60 mm)
+//! while the retreat keeps the floor of every command (a change in the
+//! plan's passing points moves the body that much on the same side).
 //! Otherwise the
 //! body keeps its held path: it holds still while the held body stays at
 //! least `safety_distance + hold_buffer` clear of every obstacle, and else
@@ -86,6 +89,16 @@ const DEFORM_LIMIT: f64 = 0.25;
 /// (stress_tilted_31337_7: a 156 mm deformation for a retreat forecast
 /// inside the buffer came to 12.6 mm; retreating kept 21.5 mm).
 const DEFORM_LIMIT_IN_BUFFER: f64 = 0.09;
+/// Largest deformation (m) a body at x_end takes while the retreat along the
+/// held path keeps the floor of every command: a plan whose passing points
+/// change (a vertex leaves the hull, a leg is split once more) moves the
+/// body by a few centimetres on the same side, and refused as a jump it
+/// sent a body at x_end back once holding for it ran out
+/// (vertex_leaving_the_hull_l_shapes: the tip at x_end 75 %, now 100 %).
+/// Taken by deploying bodies too, such moves brought three scenes of 2500
+/// below the safety distance (10.7 to 13.6 mm), two of them in the last
+/// two seconds of the run.
+const DEFORM_LIMIT_AT_END: f64 = 0.06;
 /// A blend with more than this (m) of its move to come is under way: a new
 /// blend takes it over at a steady pace ([`Blend`]).
 const UNDER_WAY: f64 = 0.001;
@@ -981,7 +994,9 @@ impl Controller {
     /// as the blend interpolates the joint targets, against the obstacles
     /// predicted for then. Taken whenever the blend was clear (up to 90 mm),
     /// deformations reshaped bodies onto bends where a later retreat made
-    /// the links whip (7.6 and 5.2 mm in stress_tilted_2_127 and _187).
+    /// the links whip (7.6 and 5.2 mm in stress_tilted_2_127 and _187); with
+    /// the retreat clear, only moves up to [`DEFORM_LIMIT_AT_END`] are taken,
+    /// by a body at x_end.
     fn deforming_is_the_way_out(
         &self,
         path: &ArcLengthPath,
@@ -1038,8 +1053,9 @@ impl Controller {
     }
 
     /// The largest deformation the retreat along the held path leaves to
-    /// take, by its forecast: none while it keeps the floor of every other
-    /// command (the safety distance plus the buffer), [`DEFORM_LIMIT`] once
+    /// take, by its forecast: while it keeps the floor of every other
+    /// command (the safety distance plus the buffer), [`DEFORM_LIMIT_AT_END`]
+    /// for a body at x_end and none for one deploying; [`DEFORM_LIMIT`] once
     /// it breaks the bare safety distance, and [`DEFORM_LIMIT_IN_BUFFER`]
     /// in between. With nothing in between, a retreat forecast between
     /// 15 mm and the 20.6 mm floor counted as clear, a 69 mm deformation was
@@ -1052,6 +1068,8 @@ impl Controller {
             DEFORM_LIMIT
         } else if retreat < safety + self.buffer() {
             DEFORM_LIMIT_IN_BUFFER
+        } else if self.at_end() {
+            DEFORM_LIMIT_AT_END
         } else {
             0.0
         }
