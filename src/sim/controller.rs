@@ -387,9 +387,6 @@ pub struct Controller {
     /// the size of the move: holding for it does not depend on the size,
     /// taking it does (`deform_limit`).
     jump_keeps_sides: bool,
-    /// The plan just judged moves the body beyond the jump limit and passed
-    /// as a deformation (`deforming_is_the_way_out`).
-    deformation_clear: bool,
     /// The obstacles as the controller predicts them.
     forecast: Forecast,
     /// Set by a replan: the next advance decides the mode from the forecast.
@@ -629,7 +626,6 @@ impl Controller {
             commanded: Vec::new(),
             rejection: None,
             jump_keeps_sides: false,
-            deformation_clear: false,
             forecast,
             decide: false,
             retreat_was_safe: true,
@@ -797,9 +793,9 @@ impl Controller {
                 let retreat_checked =
                     !outlook.replanning_keeps_clear && !std::mem::take(&mut self.followed_plans);
                 self.adopt(&plan, path, s_tip, jump, retreat_checked);
-            } else if rejection == Some(Rejection::Foreseen)
-                && (jump <= self.config.jump_limit || self.deformation_clear)
-            {
+            } else if rejection == Some(Rejection::Foreseen) {
+                // Foreseen comes after the jump check: the plan is within the
+                // jump limit, or a deformation that passed its checks.
                 self.refresh_held_path(&plan, path, s_tip, jump);
             }
         }
@@ -944,7 +940,6 @@ impl Controller {
         if clear < need && !self.closer_plan_is_the_way_out(clear) {
             return Some(Rejection::TooClose);
         }
-        self.deformation_clear = false;
         if jump > self.config.jump_limit {
             self.jump_keeps_sides = self
                 .tip_at_most(&self.path, path, obstacles, margin)
@@ -952,7 +947,6 @@ impl Controller {
             if !self.deforming_is_the_way_out(path, s_tip, jump, obstacles) {
                 return Some(Rejection::Jump);
             }
-            self.deformation_clear = true;
         }
         if !followable {
             // A joint would have to bend beyond its limit somewhere along it:
