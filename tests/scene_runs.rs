@@ -429,6 +429,27 @@ fn vertex_leaving_the_hull_l_shapes_blends_at_x_end() {
     assert_tip_at_end_at_least(&s, 0.95);
 }
 
+/// Regression from `gtvp stress --seed 31337` (stress_crossing_31337_26),
+/// found with a build (not kept) in which a body at x_end held while a
+/// retreat taking the plans ahead kept the hold's room: it waited for a
+/// triangle crossing at 21 mm/s until it was 35 mm away and retreated to
+/// 11.5 mm. The way out is the retreat along the held path.
+#[test]
+fn triangle_crossing_onto_the_body_at_x_end_keeps_the_distance() {
+    let s = run_scene("triangle_crossing_onto_the_body_at_x_end");
+    assert_kept_the_distance(&s);
+}
+
+/// Regression from `gtvp stress --seed 31337` (stress_polygons_31337_161),
+/// found with the same build: holding at x_end on the plans ahead, the body
+/// was offered a 123 mm move on the same side, refused it, and its retreat
+/// from rest whipped the links to 10.9 mm.
+#[test]
+fn plan_jump_at_x_end_polygons_keeps_the_distance() {
+    let s = run_scene("plan_jump_at_x_end_polygons");
+    assert_kept_the_distance(&s);
+}
+
 /// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_64):
 /// the predicted switch time jumped between 0.5 s and 6 s ahead, the body
 /// alternated between retreating and deploying, and came within 13.8 mm
