@@ -4,12 +4,12 @@
 //! The recorder is an [`Observer`] of the run: it reads each step and changes
 //! nothing, so a run gives the same summary with and without recording.
 //! 3-D entities are in metres (the planar scene at z = 0); plots are in the
-//! scene's units. Geometry is logged at the replan rate, into [`rows`] that
-//! go out as one chunk per entity every [`FILE_ROWS`] rows; per-step scalars
+//! scene's units. Geometry is logged at the replan rate, into `rows` that
+//! go out as one chunk per entity every `FILE_ROWS` rows; per-step scalars
 //! (clearance per key node, tracking error) are buffered and sent as columns
-//! at the end. When a viewer watches, both go out every [`STREAM_BATCH`] of
+//! at the end. When a viewer watches, both go out every `STREAM_BATCH` of
 //! simulated time, so its plots grow with the run. The layout the viewer
-//! opens on is in [`blueprint`].
+//! opens on is in `blueprint`.
 //!
 //! Limitations: the URDF itself is not logged (the `sdk` feature of the rerun
 //! crate has no URDF loader); the links are logged as capsules.

@@ -230,7 +230,7 @@ impl ArcLengthPath {
     /// The point of the path nearest to `c`, among the segments up to the
     /// first that ends beyond arc length `reach`; `None` when they all have
     /// zero length. The answer is the full scan's (the first nearest in the
-    /// path's order), found in two passes over runs of [`RUN`] segments: the
+    /// path's order), found in two passes over runs of `RUN` segments: the
     /// run whose bounding box is nearest gives a bound, then only the runs
     /// whose box is within that bound are scanned.
     pub fn nearest(&self, c: Vec2, reach: f64) -> Option<Nearest> {

@@ -676,7 +676,7 @@ impl Controller {
     /// Observe the simulated body's key nodes (link ends from the base's,
     /// `ends`): how far they lag the commanded targets (the blended ones the
     /// motors track). The forecast allows for the largest lag of late
-    /// (decaying) on top of [`PREDICT_BUFFER`].
+    /// (decaying) on top of `PREDICT_BUFFER`.
     pub fn observe_body(&mut self, ends: impl Iterator<Item = Vec2>) {
         let Some((feed, joints)) = self.commanded.split_first() else {
             return;

@@ -12,7 +12,7 @@
 //! (its part along the velocity): exact for translating, rotating and
 //! circling obstacles and for those accelerating uniformly along a line,
 //! within the third-order term for other motions, oscillating or curved
-//! (the controller decides again every replan). Below [`MIN_TURNING_SPEED`] the
+//! (the controller decides again every replan). Below `MIN_TURNING_SPEED` the
 //! heading is not defined and the shift is v τ + a τ² / 2.
 //!
 //! `Prediction::Laws` reads the scene's motion laws instead: an oracle to
