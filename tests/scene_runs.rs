@@ -588,3 +588,17 @@ y = "-0.1 + 0.06*sin(π*t/20)"
         "{in_millimetres}"
     );
 }
+
+/// Regression from `gtvp stress --seed 4242` (stress_stars_4242_342), the
+/// one scene of 3000 below the safety distance: near the end of the run a
+/// retreating body deployed again on the plans ahead alone, met a side
+/// switch they had not shown yet and came to 8.8 mm. A retreating body
+/// deploys again only with its retreat checked: no moment without a safe
+/// command, and the check passes.
+#[test]
+fn retreat_turned_back_near_the_end_stars_keeps_a_safe_command() {
+    let s = run_scene("retreat_turned_back_near_the_end_stars");
+    assert_kept_the_distance(&s);
+    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert_eq!(s.check_failures(), Vec::<String>::new());
+}

@@ -31,7 +31,8 @@
 //! still safe, instead of waiting until the side flips with an obstacle
 //! already on its way back. Near the end of the run, plans ahead that reach
 //! the end and keep the body clear are a way out too (nothing needs a
-//! retreat after the run); a body brought there by them alone keeps
+//! retreat after the run), except for a body that is retreating: it
+//! deploys again only with a retreat checked. A body brought there by them alone keeps
 //! following fresh plans that place it with room while no retreat is
 //! foreseen safe. A hold allows for the lag measured in retreats, the
 //! motion it ends in. A plan refused only for what is foreseen (it is
@@ -1404,8 +1405,12 @@ impl Controller {
         let left = self.config.end_time - self.now;
         let needed = self.s_tip.min(self.body_length) / retreat + REACTION + LOOK_FURTHER;
         let horizon = needed.min(left);
-        // Replanning is a way out only when the plans ahead reach the end of the run.
-        outlook.replanning_keeps_clear = left <= needed;
+        // Replanning is a way out only when the plans ahead reach the end of
+        // the run, and not for a body already sent back: a retreating body
+        // that deployed again on plans ahead alone met a switch they had not
+        // shown yet, with no retreat left that kept the distance
+        // (retreat_turned_back_near_the_end_stars: 8.8 mm at t = 56.75 s).
+        outlook.replanning_keeps_clear = left <= needed && self.mode != Mode::Retreating;
         let instants = look_ahead_instants(self.now, horizon);
         if instants.is_empty() {
             return outlook;
