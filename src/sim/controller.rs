@@ -1411,7 +1411,15 @@ impl Controller {
         // shown yet, with no retreat left that kept the distance
         // (retreat_turned_back_near_the_end_stars: 8.8 mm at t = 56.75 s).
         outlook.replanning_keeps_clear = left <= needed && self.mode != Mode::Retreating;
-        let instants = look_ahead_instants(self.now, horizon);
+        let mut instants = look_ahead_instants(self.now, horizon);
+        // The end of the run is an instant ahead too when the plans ahead
+        // reach it: in the last half second there was no instant left, and
+        // every plan counted as a way out unchecked (with larger deformations
+        // taken, stress_polygons_8080_241 deployed into a polygon closing in
+        // at 200 mm/s: 1.8 mm at 59.87 s; 17.6 mm with the end looked at).
+        if outlook.replanning_keeps_clear && instants.last().is_none_or(|&t| t < horizon - 1e-9) {
+            instants.push(horizon);
+        }
         if instants.is_empty() {
             return outlook;
         }
