@@ -194,6 +194,20 @@ fn look_ahead_instants(now: f64, horizon: f64) -> Vec<f64> {
     }
     taus
 }
+/// The look-ahead's instants when the run ends at `horizon` ahead: those of
+/// [`look_ahead_instants`] and the end itself. In the last half second
+/// there was no instant left, and every plan counted as a way out unchecked
+/// (with larger deformations taken, stress_polygons_8080_241 deployed into
+/// a polygon closing in at 200 mm/s: 1.8 mm at 59.87 s; 17.6 mm with the
+/// end looked at).
+fn instants_to_the_end(now: f64, horizon: f64) -> Vec<f64> {
+    let mut instants = look_ahead_instants(now, horizon);
+    if instants.last().is_none_or(|&tau| tau < horizon - 1e-9) && horizon >= 0.0 {
+        instants.push(horizon);
+    }
+    instants
+}
+
 /// Planning ahead goes this much beyond a full retreat's time (s): the held
 /// path must be left before the obstacle closes in on it, not only before
 /// the switch.
@@ -1411,15 +1425,11 @@ impl Controller {
         // shown yet, with no retreat left that kept the distance
         // (retreat_turned_back_near_the_end_stars: 8.8 mm at t = 56.75 s).
         outlook.replanning_keeps_clear = left <= needed && self.mode != Mode::Retreating;
-        let mut instants = look_ahead_instants(self.now, horizon);
-        // The end of the run is an instant ahead too when the plans ahead
-        // reach it: in the last half second there was no instant left, and
-        // every plan counted as a way out unchecked (with larger deformations
-        // taken, stress_polygons_8080_241 deployed into a polygon closing in
-        // at 200 mm/s: 1.8 mm at 59.87 s; 17.6 mm with the end looked at).
-        if outlook.replanning_keeps_clear && instants.last().is_none_or(|&t| t < horizon - 1e-9) {
-            instants.push(horizon);
-        }
+        let instants = if outlook.replanning_keeps_clear {
+            instants_to_the_end(self.now, horizon)
+        } else {
+            look_ahead_instants(self.now, horizon)
+        };
         if instants.is_empty() {
             return outlook;
         }
@@ -1880,6 +1890,23 @@ mod tests {
                 taus.len()
             );
         }
+    }
+
+    #[test]
+    fn the_end_of_the_run_is_the_last_instant_looked_at() {
+        // In the last half second no clock instant is left: the end is.
+        assert_eq!(instants_to_the_end(59.6, 0.4), [0.4]);
+        assert_eq!(instants_to_the_end(60.0, 0.0), [0.0]);
+        // Further off, the clock's instants and the end after them, once.
+        let taus = instants_to_the_end(56.1, 3.7);
+        assert_eq!(taus.last(), Some(&3.7));
+        assert_eq!(taus.len(), look_ahead_instants(56.1, 3.7).len() + 1);
+        // An end on the clock's instants is looked at once.
+        assert_eq!(
+            instants_to_the_end(56.1, 3.9),
+            look_ahead_instants(56.1, 3.9)
+        );
+        assert!(instants_to_the_end(f64::NAN, f64::NAN).is_empty());
     }
 
     /// A blend a quarter of the way through has the smoothstep's rest of its
