@@ -602,3 +602,15 @@ fn retreat_turned_back_near_the_end_stars_keeps_a_safe_command() {
     assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
     assert_eq!(s.check_failures(), Vec::<String>::new());
 }
+
+/// Regression from `gtvp stress --seed 4242` (stress_rotating_4242_35):
+/// main's closest approach on that seed, 15.9 mm, where a deploying body
+/// turned back for an urgent switch and the tip swung about 7 mm nearer
+/// than its retreat's forecast (13.6 mm with the deformations of the branch
+/// try/clear2). A change to the forecast or the retreat shows here first.
+#[test]
+fn reversal_after_an_urgent_switch_rotating_keeps_the_distance() {
+    let s = run_scene("reversal_after_an_urgent_switch_rotating");
+    assert_kept_the_distance(&s);
+    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+}
