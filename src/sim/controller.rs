@@ -158,6 +158,9 @@ const LOOK_AHEAD_FAR: LookAhead = LookAhead {
     spacing: 1.0,
 };
 
+/// Rounding allowance on the clock's multiples of the look-ahead (s).
+const CLOCK_SLACK: f64 = 1e-9;
+
 /// One stretch of the look-ahead's instants (s).
 struct LookAhead {
     first: f64,
@@ -172,28 +175,29 @@ struct LookAhead {
 /// the 1 s-spaced instants at the next tick and was forgotten while the body
 /// deployed on (`stress_l_shapes_5_53`: 9.4 mm).
 fn look_ahead_instants(now: f64, horizon: f64) -> Vec<f64> {
-    // Rounding allowance on the clock's multiples (s).
-    const SLACK: f64 = 1e-9;
     let mut taus = Vec::new();
     for stretch in [LOOK_AHEAD_NEAR, LOOK_AHEAD_FAR] {
         // The first multiple after `first` ahead (and after the last instant taken).
-        let from = taus.last().map_or(stretch.first, |&last| last + SLACK);
-        let k0 = ((now + from) / stretch.spacing - SLACK).ceil();
+        let from = taus
+            .last()
+            .map_or(stretch.first, |&last| last + CLOCK_SLACK);
+        let k0 = ((now + from) / stretch.spacing - CLOCK_SLACK).ceil();
         // Counted, not stepped until past `until`: on a clock too large
         // for the spacing to change it, stepping would never get there.
         let count = ((stretch.until - stretch.first) / stretch.spacing).ceil() as usize + 2;
         for j in 0..count {
             let tau = (k0 + j as f64) * stretch.spacing - now;
-            if tau > stretch.until + SLACK || tau > horizon {
+            if tau > stretch.until + CLOCK_SLACK || tau > horizon {
                 break;
             }
-            if tau > from - SLACK {
+            if tau > from - CLOCK_SLACK {
                 taus.push(tau);
             }
         }
     }
     taus
 }
+
 /// The look-ahead's instants when the run ends at `horizon` ahead: those of
 /// [`look_ahead_instants`] and the end itself. In the last half second
 /// there was no instant left, and every plan counted as a way out unchecked
@@ -202,7 +206,11 @@ fn look_ahead_instants(now: f64, horizon: f64) -> Vec<f64> {
 /// end looked at).
 fn instants_to_the_end(now: f64, horizon: f64) -> Vec<f64> {
     let mut instants = look_ahead_instants(now, horizon);
-    if instants.last().is_none_or(|&tau| tau < horizon - 1e-9) && horizon >= 0.0 {
+    if instants
+        .last()
+        .is_none_or(|&tau| tau < horizon - CLOCK_SLACK)
+        && horizon >= 0.0
+    {
         instants.push(horizon);
     }
     instants
