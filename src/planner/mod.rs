@@ -54,7 +54,13 @@
 //! tighter than its body can follow (`robot::follow`'s sweep). Obstacles are
 //! passed in the order of their O0 along the line; two blocking obstacles
 //! that overlap along the line on opposite sides are chained in that order
-//! and left to certification.
+//! and left to certification. The side memory holds only within the band:
+//! when Judge_Side's side fails at the largest k and the repair's flip
+//! certifies, the next tick starts from Judge_Side's side again, so a large
+//! obstacle whose C stays well off the line can alternate sides every few
+//! ticks (stress_l_shapes_2_113: every 0.2-0.6 s for 4 s). Keeping a flipped
+//! side while it certifies stopped that there, but over 500 stress scenes it
+//! gave more side switches in all (2285 against 2258), so it is not done.
 //!
 //! # Beside GTVP
 //! [`interface`] is the one trait every planner implements (the simulation
