@@ -20,8 +20,10 @@
 //! retreats along its own path (feeding backwards, follow-the-leader in
 //! reverse) until it is clear again; it redeploys as soon as a plan can be
 //! adopted. A refused switch sends it back; a refused deformation does only
-//! while the tip is short of x_end (a body at x_end holds for it while
-//! holding is safe). Each hold and retreat is recorded as an interval.
+//! while the tip is more than `NEAR_END` short of x_end (nearer, the body
+//! goes on along the held path while that is safe; a body at x_end holds
+//! for it while holding is safe). Each hold and retreat is recorded as an
+//! interval.
 //!
 //! Every command keeps a way out open (a backup manoeuvre, checked on the
 //! predicted obstacles): deploying on a new plan for one replan period, or
@@ -100,6 +102,12 @@ const DEFORM_LIMIT_IN_BUFFER: f64 = 0.09;
 /// below the safety distance (10.7 to 13.6 mm), two of them in the last
 /// two seconds of the run.
 const DEFORM_LIMIT_AT_END: f64 = 0.06;
+/// How near x_end (m) a body refused a deformation goes on along its held
+/// path rather than retreating (`held_path_leads_on`). Most such refusals
+/// came in the last 60-120 mm; farther back, going on and retreating
+/// alternated tick by tick at 0.3 m from x_start (stress_l_shapes_2_49:
+/// the tip never reached x_end).
+const NEAR_END: f64 = 0.15;
 /// A blend with more than this (m) of its move to come is under way: a new
 /// blend takes it over at a steady pace ([`Blend`]).
 const UNDER_WAY: f64 = 0.001;
@@ -1317,11 +1325,21 @@ impl Controller {
         // while the way out keeps the hold buffer, not only the floor: a
         // retreat begun from rest with the way out at the floor whipped the
         // links 15 mm nearer than forecast (stress_polygons_2_461: 6.0 mm).
-        let deformation_held =
-            self.rejection == Some(Rejection::Jump) && self.jump_keeps_sides && self.at_end();
-        let wanted = match self.ahead {
-            Some(a) if a.urgent && self.s_tip > a.tip_at_most => Mode::Retreating,
-            _ => self.reactive_mode(obstacles, !deformation_held),
+        let deformation_refused = self.rejection == Some(Rejection::Jump) && self.jump_keeps_sides;
+        let deformation_held = deformation_refused && self.at_end();
+        let urgent = self
+            .ahead
+            .is_some_and(|a| a.urgent && self.s_tip > a.tip_at_most);
+        if deformation_refused && !urgent && self.held_path_leads_on(obstacles) {
+            self.retreat_was_safe = true;
+            self.on_plans_alone = false;
+            self.safe_at = t;
+            return Mode::Deploying;
+        }
+        let wanted = if urgent {
+            Mode::Retreating
+        } else {
+            self.reactive_mode(obstacles, !deformation_held)
         };
         let room = if deformation_held {
             self.config.hold_buffer.max(self.buffer_of_a_hold())
@@ -1370,6 +1388,28 @@ impl Controller {
             self.safe_at = t;
         }
         mode
+    }
+
+    /// A body short of x_end refused a deformation (every obstacle keeps
+    /// its side, so the held path still leads to x_end around them): it
+    /// goes on along the held path while the body there keeps the adoption
+    /// floor from the obstacles as they are and deploying keeps the way out
+    /// open with the room a hold keeps; at x_end it holds for the
+    /// deformation as a body there does. Retreating instead sent bodies back
+    /// by up to 1.5 m for moves of 40-125 mm near x_end, and getting back
+    /// took three times as long (stress_circles_2_80: the tip at x_end 45 %
+    /// of the time, 66 % going on;
+    /// deformation_refused_near_x_end_random_polygons: 24.7 %, 54.1 %).
+    fn held_path_leads_on(&self, obstacles: &[Obstacle]) -> bool {
+        let left = self.path.length() - self.s_tip;
+        if self.at_end() || left > NEAR_END {
+            return false;
+        }
+        let there = self.mapping.targets(&self.path, self.path.length());
+        let clear = body_clearance(&there.realized, shapes(obstacles), self.link_radius);
+        let room = self.config.hold_buffer.max(self.buffer_of_a_hold());
+        clear >= self.adoption_floor()
+            && self.way_out_keeps(&self.path, self.s_tip, self.config.deploy_speed, room)
     }
 
     /// Moving the tip along `path` from `s0` at `speed` (m/s; 0 holds) for one
@@ -2005,6 +2045,43 @@ mod tests {
         assert_eq!(c.reactive_mode(&[between], true), Mode::Retreating);
         let far = disc_near(&c, tip, need + 2.0 * HOLD_BUFFER, 0.05);
         assert_eq!(c.reactive_mode(&[far], true), Mode::Holding);
+    }
+
+    #[test]
+    fn a_body_near_x_end_refused_a_deformation_goes_on_along_its_held_path() {
+        let (setup, mut c) = deployed_for(3.0);
+        let t = 3.0;
+        let obstacles = setup.scene.obstacles_at(t);
+        c.rejection = Some(Rejection::Jump);
+        c.jump_keeps_sides = true;
+        // Far from x_end it retreats, as before.
+        assert!(c.path.length() - c.s_tip > NEAR_END);
+        assert_eq!(c.foreseen_mode(t, &obstacles), Mode::Retreating);
+        // Near it, it goes on along the held path.
+        c.s_tip = c.path.length() - NEAR_END / 2.0;
+        c.targets = c.mapping.targets(&c.path, c.s_tip);
+        assert_eq!(c.foreseen_mode(t, &obstacles), Mode::Deploying);
+        // Not when the body at x_end would be within the adoption floor.
+        let end = c.mapping.targets(&c.path, c.path.length());
+        let x_end = end.realized[end.realized.len() - 1];
+        let floor = c.adoption_floor();
+        let radius = 0.05;
+        let at = x_end + Vec2::new(0.0, c.link_radius + floor - 0.005 + radius);
+        let blocking = Obstacle {
+            name: "probe".into(),
+            shape: Shape::Circle { radius }.placed(&Pose2::new(at, 0.0)),
+        };
+        let mut near_the_end = obstacles.clone();
+        near_the_end.push(blocking);
+        assert_ne!(c.foreseen_mode(t, &near_the_end), Mode::Deploying);
+        // Nor for a switch through the body.
+        c.jump_keeps_sides = false;
+        assert_eq!(c.foreseen_mode(t, &obstacles), Mode::Retreating);
+        // At x_end it holds for the deformation.
+        c.jump_keeps_sides = true;
+        c.s_tip = c.path.length();
+        c.targets = end;
+        assert_eq!(c.foreseen_mode(t, &obstacles), Mode::Holding);
     }
 
     #[test]
