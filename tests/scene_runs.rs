@@ -429,6 +429,18 @@ fn vertex_leaving_the_hull_l_shapes_blends_at_x_end() {
     assert_tip_at_end_at_least(&s, 0.95);
 }
 
+/// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_454):
+/// refused a 115-125 mm move on the same side near x_end, the body retreated
+/// and took three times as long to get back (24.7 % of the time at x_end).
+/// Within 150 mm of x_end it goes on along the held path and holds there.
+#[test]
+fn deformation_refused_near_x_end_random_polygons_goes_on_to_x_end() {
+    let s = run_scene("deformation_refused_near_x_end_random_polygons");
+    assert_kept_the_distance(&s);
+    assert_eq!(s.side_switches, 0);
+    assert_tip_at_end_at_least(&s, 0.5);
+}
+
 /// Regression from `gtvp stress --seed 31337` (stress_crossing_31337_26),
 /// found with a build (not kept) in which a body at x_end held while a
 /// retreat taking the plans ahead kept the hold's room: it waited for a
