@@ -103,10 +103,11 @@ const DEFORM_LIMIT_IN_BUFFER: f64 = 0.09;
 /// two seconds of the run.
 const DEFORM_LIMIT_AT_END: f64 = 0.06;
 /// How near x_end (m) a body refused a deformation goes on along its held
-/// path rather than retreating (`held_path_leads_on`). Most such refusals
-/// came in the last 60-120 mm; farther back, going on and retreating
-/// alternated tick by tick at 0.3 m from x_start (stress_l_shapes_2_49:
-/// the tip never reached x_end).
+/// path rather than retreating (`held_path_leads_on`). Of the 15 one-class
+/// scenes of seed 2 short of 95 % at x_end, 13 were refused one within
+/// 150 mm of it (mostly 60-120 mm). Allowed farther back, going on and
+/// retreating alternated tick by tick at 0.3 m from x_start
+/// (stress_l_shapes_2_49: the tip never reached x_end).
 const NEAR_END: f64 = 0.15;
 /// A blend with more than this (m) of its move to come is under way: a new
 /// blend takes it over at a steady pace ([`Blend`]).
