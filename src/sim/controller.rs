@@ -578,6 +578,12 @@ impl Ahead {
         let left = self.at - now - REACTION - replan_period;
         self.tip_at_most + CAP_RETREAT_SHARE * retreat_speed * left.max(0.0)
     }
+
+    /// The switch calls a tip at `s_tip` back now: the retreat is urgent
+    /// and the tip is beyond where it must be by then.
+    fn calls_back(&self, s_tip: f64) -> bool {
+        self.urgent && s_tip > self.tip_at_most
+    }
 }
 
 impl Rejection {
@@ -985,10 +991,7 @@ impl Controller {
             // the body would leave the path there (clamped), so it is refused.
             return Some(Rejection::Unfollowable);
         }
-        if self
-            .ahead
-            .is_some_and(|a| a.urgent && s_tip > a.tip_at_most)
-        {
+        if self.ahead.is_some_and(|a| a.calls_back(s_tip)) {
             // The plan ahead switches sides through the body: get out of the way first.
             return Some(Rejection::Foreseen);
         }
@@ -1322,19 +1325,13 @@ impl Controller {
             return Mode::Holding;
         }
         // A refused deformation keeps every obstacle on its side: a body at
-        // x_end need not retract for it, only keep its distance. It holds
-        // while the way out keeps the hold buffer, not only the floor: a
-        // retreat begun from rest with the way out at the floor whipped the
-        // links 15 mm nearer than forecast (stress_polygons_2_461: 6.0 mm).
+        // x_end need not retract for it, only keep its distance, and one
+        // near x_end may go on to it.
         let deformation_refused = self.rejection == Some(Rejection::Jump) && self.jump_keeps_sides;
         let deformation_held = deformation_refused && self.at_end();
-        let urgent = self
-            .ahead
-            .is_some_and(|a| a.urgent && self.s_tip > a.tip_at_most);
+        let urgent = self.ahead.is_some_and(|a| a.calls_back(self.s_tip));
         if deformation_refused && !urgent && self.held_path_leads_on(obstacles) {
-            self.retreat_was_safe = true;
-            self.on_plans_alone = false;
-            self.safe_at = t;
+            self.note_the_retreat(t, true);
             return Mode::Deploying;
         }
         let wanted = if urgent {
@@ -1343,14 +1340,12 @@ impl Controller {
             self.reactive_mode(obstacles, !deformation_held)
         };
         let room = if deformation_held {
-            self.config.hold_buffer.max(self.buffer_of_a_hold())
+            self.room_for_a_refused_deformation()
         } else {
             self.buffer_of_a_hold()
         };
         if wanted == Mode::Holding && self.way_out_keeps(&self.path, self.s_tip, 0.0, room) {
-            self.retreat_was_safe = true;
-            self.on_plans_alone = false;
-            self.safe_at = t;
+            self.note_the_retreat(t, true);
             return Mode::Holding;
         }
         // Never retreat a link through where an obstacle will be: when the
@@ -1383,12 +1378,27 @@ impl Controller {
             self.record_unavoidable(t, best, obstacles);
             mode
         };
-        self.retreat_was_safe = retreat.0 >= safety + self.buffer();
-        if self.retreat_was_safe {
+        self.note_the_retreat(t, retreat.0 >= safety + self.buffer());
+        mode
+    }
+
+    /// Record at time `t` whether the full retreat was foreseen `safe` at
+    /// this decision; a safe one ends a stretch on the plans alone.
+    fn note_the_retreat(&mut self, t: f64, safe: bool) {
+        self.retreat_was_safe = safe;
+        if safe {
             self.on_plans_alone = false;
             self.safe_at = t;
         }
-        mode
+    }
+
+    /// The room (m) over the safety distance a body keeps in the forecast
+    /// while it holds or goes on for a refused deformation: the hold buffer
+    /// at least, not only the retreats' lag. A retreat begun from rest with
+    /// the way out at the floor whipped the links 15 mm nearer than
+    /// forecast (stress_polygons_2_461: 6.0 mm).
+    fn room_for_a_refused_deformation(&self) -> f64 {
+        self.config.hold_buffer.max(self.buffer_of_a_hold())
     }
 
     /// A body short of x_end refused a deformation (every obstacle keeps
@@ -1408,7 +1418,7 @@ impl Controller {
         }
         let there = self.mapping.targets(&self.path, self.path.length());
         let clear = body_clearance(&there.realized, shapes(obstacles), self.link_radius);
-        let room = self.config.hold_buffer.max(self.buffer_of_a_hold());
+        let room = self.room_for_a_refused_deformation();
         clear >= self.adoption_floor()
             && self.way_out_keeps(&self.path, self.s_tip, self.config.deploy_speed, room)
     }
@@ -1893,7 +1903,11 @@ mod tests {
 
     /// A disc of `radius` whose surface is `gap` from the body's node `i`, beside the path.
     fn disc_near(c: &Controller, i: usize, gap: f64, radius: f64) -> Obstacle {
-        let node = c.targets.realized[i];
+        disc_beside(c, c.targets.realized[i], gap, radius)
+    }
+
+    /// A disc of `radius` whose surface is `gap` from a link around `node`.
+    fn disc_beside(c: &Controller, node: Vec2, gap: f64, radius: f64) -> Obstacle {
         let at = node + Vec2::new(0.0, c.link_radius + gap + radius);
         Obstacle {
             name: "probe".into(),
@@ -2065,13 +2079,7 @@ mod tests {
         // Not when the body at x_end would be within the adoption floor.
         let end = c.mapping.targets(&c.path, c.path.length());
         let x_end = end.realized[end.realized.len() - 1];
-        let floor = c.adoption_floor();
-        let radius = 0.05;
-        let at = x_end + Vec2::new(0.0, c.link_radius + floor - 0.005 + radius);
-        let blocking = Obstacle {
-            name: "probe".into(),
-            shape: Shape::Circle { radius }.placed(&Pose2::new(at, 0.0)),
-        };
+        let blocking = disc_beside(&c, x_end, c.adoption_floor() - 0.005, 0.05);
         let mut near_the_end = obstacles.clone();
         near_the_end.push(blocking);
         assert_ne!(c.foreseen_mode(t, &near_the_end), Mode::Deploying);
