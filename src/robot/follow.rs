@@ -323,6 +323,13 @@ pub struct Unfollowable {
 /// tenth of the sampled polyline's pieces, well below the 155 mm links.
 const FOLLOW_STEP: f64 = 0.004;
 
+/// Tip steps (m) at which [`FollowTheLeader::placement_jump`] places the body.
+pub const PLACEMENT_STEP: f64 = 0.01;
+/// The most the feed may move per unit of the tip's move before the
+/// placement counts as a jump: along a path the feed follows the tip about
+/// one for one (more where chords shorten round a bend).
+const PLACEMENT_STRETCH: f64 = 3.0;
+
 /// Joint targets for one body pose.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct BodyTargets {
@@ -443,6 +450,33 @@ impl FollowTheLeader {
             realized.push(p);
         }
         realized
+    }
+
+    /// Where, moving the tip along `path` in steps of [`PLACEMENT_STEP`],
+    /// the body's placement would jump: the tip's arc length and the feed's
+    /// change there (m), when the feed moves by more than
+    /// [`PLACEMENT_STRETCH`] times the tip's step. A node is placed a chord
+    /// behind the next at the first point back along the path that far
+    /// away; where the path bends back within a link length, that point
+    /// can leap to a farther stretch of the path as the tip moves on, and
+    /// the whole body behind it with it (stress_l_shapes_2_43 with
+    /// anticipation: the feed's target moved 77 mm as the tip retreated
+    /// 2.5 mm, and the tip swung to 5.2 mm from an obstacle).
+    pub fn placement_jump(&self, path: &ArcLengthPath) -> Option<(f64, f64)> {
+        let steps = (path.length() / PLACEMENT_STEP).ceil() as usize;
+        let mut last: Option<f64> = None;
+        for i in 0..=steps {
+            let s = (i as f64 * PLACEMENT_STEP).min(path.length());
+            let feed = self.targets(path, s).feed;
+            if let Some(before) = last {
+                let moved = (feed - before).abs();
+                if moved > PLACEMENT_STRETCH * PLACEMENT_STEP {
+                    return Some((s, moved));
+                }
+            }
+            last = Some(feed);
+        }
+        None
     }
 
     /// Whether the body can lie on `path` with its tip anywhere along it and
@@ -697,6 +731,25 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Along an arc the body's placement moves with the tip; round a bend
+    /// back tighter than a link, the node a chord behind leaps across it.
+    #[test]
+    fn the_placement_leaps_only_where_the_path_bends_back_within_a_link() {
+        let snake = robot(10, 0.155, 3.0);
+        let f = FollowTheLeader::new(&snake, Vec2::zeros(), Vec2::new(1.0, 0.0));
+        assert_eq!(f.placement_jump(&arc(1.0, 1.5)), None);
+        // 0.5 m out, a U-turn of 30 mm radius, 0.5 m back.
+        let mut pts: Vec<Vec2> = (0..=500).map(|i| Vec2::new(i as f64 * 1e-3, 0.0)).collect();
+        pts.extend((1..=100).map(|i| {
+            let a = std::f64::consts::PI * i as f64 / 100.0;
+            Vec2::new(0.5 + 0.03 * a.sin(), 0.03 * (1.0 - a.cos()))
+        }));
+        pts.extend((1..=500).map(|i| Vec2::new(0.5 - i as f64 * 1e-3, 0.06)));
+        let hairpin = ArcLengthPath::from_points(pts);
+        let (at, moved) = f.placement_jump(&hairpin).expect("a leap round the U-turn");
+        assert!(at > 0.5 && moved > 3.0 * PLACEMENT_STEP, "{at} {moved}");
     }
 
     #[test]
