@@ -22,6 +22,9 @@ use gtvp::scene::{self, Scene, Setup};
 use gtvp::sim::controller::Adoption;
 use gtvp::sim::run::{Observer, RunError, RunOptions, RunSummary, StepView};
 
+/// The longest anticipation `--anticipate` takes (s).
+const MAX_ANTICIPATION: f64 = 30.0;
+
 /// `gtvp plan`: the plan is infeasible.
 const EXIT_INFEASIBLE: u8 = 2;
 /// `gtvp scene --check` failed, or `gtvp stress` found failing scenes.
@@ -122,6 +125,12 @@ struct SceneArgs {
     /// scene's motion laws, to compare against).
     #[arg(long, default_value = "observed")]
     predict: gtvp::sim::forecast::Prediction,
+    /// Anticipation (s, 0 to 30): plan round the obstacles as they sweep
+    /// over this much of the forecast (then half and a quarter of it)
+    /// before planning on them as they are; 0, the default, plans on them
+    /// as they are, as the paper does.
+    #[arg(long, default_value_t = 0.0)]
+    anticipate: f64,
     /// Write the summary as JSON.
     #[arg(long)]
     summary: Option<PathBuf>,
@@ -211,6 +220,9 @@ struct StressArgs {
     /// Robot URDF (default: robots/snake.urdf).
     #[arg(long)]
     robot: Option<PathBuf>,
+    /// Anticipation of every run (s, 0 to 30), as `gtvp scene --anticipate`.
+    #[arg(long, default_value_t = 0.0)]
+    anticipate: f64,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -404,6 +416,7 @@ fn stress(args: StressArgs) -> Result<ExitCode> {
         out: args.out,
         write_all: args.write_all,
         robot: args.robot.unwrap_or_else(gtvp::stress::default_robot),
+        anticipation: anticipation(args.anticipate)?,
     };
     if !(options.duration.is_finite() && options.duration > 0.0 && options.duration <= 3600.0) {
         bail!(
@@ -597,6 +610,14 @@ impl Observer for Pacer {
     }
 }
 
+/// The `--anticipate` value, checked.
+fn anticipation(seconds: f64) -> Result<f64> {
+    if !(seconds.is_finite() && (0.0..=MAX_ANTICIPATION).contains(&seconds)) {
+        bail!("--anticipate {seconds}: must be a number of seconds from 0 to {MAX_ANTICIPATION}");
+    }
+    Ok(seconds)
+}
+
 /// `gtvp scene`: run the scene with its observers, then the summary and the check.
 fn simulate(args: SceneArgs) -> Result<ExitCode> {
     let setup = args.scene.load()?;
@@ -609,6 +630,7 @@ fn simulate(args: SceneArgs) -> Result<ExitCode> {
         baseline: BaselineParams::default(),
         adoption: args.adopt,
         prediction: args.predict,
+        anticipation: anticipation(args.anticipate)?,
     };
     let sink = match (args.save, args.spawn, args.connect, args.no_record) {
         (_, _, _, true) => None,

@@ -626,3 +626,22 @@ fn reversal_after_an_urgent_switch_rotating_keeps_the_distance() {
     assert_kept_the_distance(&s);
     assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
 }
+
+/// Regression from `gtvp stress --seed 2` (stress_circles_2_160): a disc
+/// circling beside a bowed curve. Replanned on the disc as it is, the path
+/// moved with it and the body at x_end retreated twice (the tip there 77 %
+/// of the time). With anticipation the plans go round the disc's forecast
+/// sweep: the body stays at x_end.
+#[test]
+fn circling_disc_beside_the_bowed_curve_circles_stays_at_x_end_with_anticipation() {
+    let setup = Setup::load("circling_disc_beside_the_bowed_curve_circles", None)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let options = RunOptions {
+        anticipation: 4.0,
+        ..RunOptions::default()
+    };
+    let s = run(&setup, &options, &mut []).unwrap_or_else(|e| panic!("{e}"));
+    assert_kept_the_distance(&s);
+    assert_eq!(s.retreats, 0, "{:?}", s.intervals);
+    assert_tip_at_end_at_least(&s, 0.99);
+}

@@ -30,6 +30,7 @@ fn options(count: usize, duration: f64) -> StressOptions {
         out: PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("stress"),
         write_all: false,
         robot: default_robot(),
+        anticipation: 0.0,
     }
 }
 

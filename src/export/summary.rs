@@ -109,11 +109,16 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
     line(
         "scene / robot / planner",
         format!(
-            "{} / {} / {} (adoption: {})",
+            "{} / {} / {} (adoption: {}{})",
             summary.scene,
             summary.robot,
             summary.planner,
-            summary.adoption.name()
+            summary.adoption.name(),
+            if summary.anticipation > 0.0 {
+                format!(", plans round {} s of forecast sweep", summary.anticipation)
+            } else {
+                String::new()
+            }
         ),
     );
     line(

@@ -101,7 +101,7 @@ const DEFORM_LIMIT_IN_BUFFER: f64 = 0.09;
 /// Taken by deploying bodies too, such moves brought three scenes of 2500
 /// below the safety distance (10.7 to 13.6 mm), two of them in the last
 /// two seconds of the run.
-const DEFORM_LIMIT_AT_END: f64 = 0.06;
+pub const DEFORM_LIMIT_AT_END: f64 = 0.06;
 /// How near x_end (m) a body refused a deformation goes on along its held
 /// path rather than retreating (`held_path_leads_on`). Of the 15 one-class
 /// scenes of seed 2 short of 95 % at x_end, 13 were refused one within
@@ -127,6 +127,8 @@ const PREDICT_STEP: f64 = 0.02;
 /// Allowance (m) for rounding between an obstacle's predicted bounding
 /// circle and its predicted shape.
 const CIRCLE_SLACK: f64 = 1e-9;
+/// The sweeps `plan_around_sweeps` tries, as shares of the anticipation.
+const SWEEP_SHARES: [f64; 3] = [1.0, 0.5, 0.25];
 /// The horizon goes on this long past full retraction (s).
 const HORIZON_EXTRA: f64 = 0.3;
 /// What a command must keep over the safety distance in the forecast (m),
@@ -350,6 +352,10 @@ pub struct ControllerConfig {
     pub replan_period: f64,
     /// When the run ends (s): nothing beyond it is planned ahead for.
     pub end_time: f64,
+    /// How far ahead (s) plans go round the obstacles' forecast sweeps
+    /// before they are made on the obstacles as they are; 0: never
+    /// (`plan_around_sweeps`).
+    pub anticipation: f64,
 }
 
 impl ControllerConfig {
@@ -366,6 +372,7 @@ impl ControllerConfig {
             adoption,
             replan_period,
             end_time: scene.duration,
+            anticipation: 0.0,
         }
     }
 }
@@ -857,9 +864,58 @@ impl Controller {
         }
     }
 
-    /// Plan, and place the body on the plan; ask again with a raised margin
-    /// while the body on it is too close or cannot follow it.
+    /// Plan (round the forecast sweeps first, with anticipation) and place
+    /// the body on the plan.
     fn plan_and_place(&mut self, problem: &PlanningProblem) -> Placed {
+        if let Some(placed) = self.plan_around_sweeps(problem) {
+            return placed;
+        }
+        self.plan_and_place_on(problem)
+    }
+
+    /// Anticipation (with `anticipation` > 0 and checked adoption): plan
+    /// round the obstacles as they sweep over the next `anticipation`
+    /// seconds in the forecast ([`Forecast::swept`]), then half and a
+    /// quarter of that, and take the first plan that places the body with
+    /// room, that it can follow and that passes every obstacle on the side
+    /// the last plan did. The paper replans on the obstacles as they are,
+    /// so its path moves with each obstacle that comes near, which a body
+    /// at x_end can only meet by deforming or retreating; a path round the
+    /// sweep is where the obstacle will not be. The shorter sweeps let the
+    /// path relax onto the obstacles as they are step by step when a longer
+    /// one closes the way (five_obstacles after 95 s, as every obstacle
+    /// nears the line: with one 4 s sweep the body retreated there).
+    /// Ordinary checks follow: the verdict judges the plan on the obstacles
+    /// as they are and in the forecast.
+    fn plan_around_sweeps(&mut self, problem: &PlanningProblem) -> Option<Placed> {
+        if self.config.anticipation <= 0.0 || self.config.adoption != Adoption::Checked {
+            return None;
+        }
+        for share in SWEEP_SHARES {
+            let swept = PlanningProblem {
+                obstacles: self
+                    .forecast
+                    .swept(&problem.obstacles, share * self.config.anticipation),
+                ..problem.clone()
+            };
+            let saved = (self.extra_margin, self.planner.fork());
+            let placed = self.plan_and_place_on(&swept);
+            let near = placed.plan.margin + self.link_lengths_max;
+            let keeps_sides = placed.body.as_ref().is_some_and(|(_, path, _)| {
+                !switches_sides(&self.last_plan, path, &problem.obstacles, near)
+                    && self.mapping.placement_jump(path).is_none()
+            });
+            if keeps_sides && placed.followable && placed.clear >= self.adoption_floor() {
+                return Some(placed);
+            }
+            (self.extra_margin, self.planner) = saved;
+        }
+        None
+    }
+
+    /// Plan on `problem` and place the body on the plan; ask again with a
+    /// raised margin while the body on it is too close or cannot follow it.
+    fn plan_and_place_on(&mut self, problem: &PlanningProblem) -> Placed {
         let need = self.adoption_floor();
         self.extra_margin = (self.extra_margin - MARGIN_RELAX).max(0.0);
         let mut attempt = 0;

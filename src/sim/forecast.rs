@@ -18,13 +18,21 @@
 //! `Prediction::Laws` reads the scene's motion laws instead: an oracle to
 //! compare against (`--predict laws`), not what a robot could do.
 
-use crate::geometry::{Pose2, Vec2, WorldShape};
+use crate::geometry::hull::convex_hull;
+use crate::geometry::{Pose2, ShapeClass, Vec2, WorldShape};
 use crate::named::Named;
 use crate::planner::Obstacle;
 use crate::scene::Scene;
 
 /// Observations used for the estimates are at least this far apart (s).
 pub const SPACING: f64 = 0.05;
+/// Instants after now at which [`Forecast::swept`] takes an obstacle's outline.
+const SWEEP_SAMPLES: usize = 6;
+/// Sides of the polygon circumscribed about a circle in a sweep.
+const SWEEP_CIRCLE_SIDES: usize = 16;
+/// An obstacle forecast to move less than this (m) over a sweep's horizon
+/// keeps its own shape.
+const SWEEP_STILL: f64 = 0.005;
 /// Below this speed (m/s) an obstacle's heading is not defined well enough
 /// to turn: it is predicted by v τ + a τ² / 2.
 const MIN_TURNING_SPEED: f64 = 1e-3;
@@ -230,6 +238,38 @@ impl Forecast {
         }
     }
 
+    /// The obstacles as they sweep over the next `horizon` seconds in the
+    /// forecast: each the convex hull of its outline now and at
+    /// [`SWEEP_SAMPLES`] instants ahead, circles as circumscribed polygons.
+    /// A path clear of the sweep stays clear of the obstacle while it moves
+    /// as forecast (up to what passes between the samples; a path from a
+    /// sweep is still certified on the obstacles as they are). An obstacle
+    /// forecast to move less than [`SWEEP_STILL`] keeps its own shape.
+    pub fn swept(&self, obstacles: &[Obstacle], horizon: f64) -> Vec<Obstacle> {
+        obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| {
+                if self.speed_bound(i, horizon) * horizon < SWEEP_STILL {
+                    return o.clone();
+                }
+                let mut points = Vec::new();
+                outline_points(&o.shape, &mut points);
+                for k in 1..=SWEEP_SAMPLES {
+                    let tau = horizon * k as f64 / SWEEP_SAMPLES as f64;
+                    outline_points(&self.shape_or(i, tau, &o.shape), &mut points);
+                }
+                Obstacle {
+                    name: o.name.clone(),
+                    shape: WorldShape::Polygon {
+                        vertices: convex_hull(&points),
+                        class: ShapeClass::Polygon,
+                    },
+                }
+            })
+            .collect()
+    }
+
     pub fn len(&self) -> usize {
         match &self.0 {
             Source::Observed { tracks } => tracks.len(),
@@ -239,6 +279,22 @@ impl Forecast {
 
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+}
+
+/// The points whose hull holds `shape`: a polygon's vertices, the vertices
+/// of a polygon circumscribed about a circle.
+fn outline_points(shape: &WorldShape, out: &mut Vec<Vec2>) {
+    match shape {
+        WorldShape::Polygon { vertices, .. } => out.extend_from_slice(vertices),
+        WorldShape::Circle { center, radius } => {
+            let n = SWEEP_CIRCLE_SIDES as f64;
+            let r = radius / (std::f64::consts::PI / n).cos();
+            out.extend((0..SWEEP_CIRCLE_SIDES).map(|j| {
+                let a = std::f64::consts::TAU * j as f64 / n;
+                center + Vec2::new(a.cos(), a.sin()) * r
+            }));
+        }
     }
 }
 
@@ -466,6 +522,39 @@ mod tests {
                 radius: 0.1,
             },
         }
+    }
+
+    /// The sweep holds the obstacle now and wherever it is forecast over the
+    /// horizon; an obstacle at rest keeps its shape.
+    #[test]
+    fn the_sweep_holds_the_obstacle_over_its_horizon() {
+        let moving = |t: f64| disc(Vec2::new(0.05 * t, 0.02 * t));
+        let mut f = Forecast(Source::Observed { tracks: vec![] });
+        for k in 0..=30 {
+            let t = k as f64 / 60.0;
+            f.observe(t, &[moving(t), disc(Vec2::new(1.0, 1.0))]);
+        }
+        let now = [moving(0.5), disc(Vec2::new(1.0, 1.0))];
+        let swept = f.swept(&now, 2.0);
+        let WorldShape::Polygon { vertices, .. } = &swept[0].shape else {
+            panic!("a moving disc sweeps a polygon")
+        };
+        for tau in [0.0, 0.3, 1.0, 1.7, 2.0] {
+            let WorldShape::Circle { center, radius } = moving(0.5 + tau).shape else {
+                panic!("a disc")
+            };
+            // Every boundary point of the disc lies in the convex sweep.
+            for j in 0..64 {
+                let a = std::f64::consts::TAU * j as f64 / 64.0;
+                let p = center + Vec2::new(a.cos(), a.sin()) * (radius - 1e-9);
+                assert!(
+                    crate::geometry::hull::in_convex(p, vertices),
+                    "tau {tau}: {p:?} outside"
+                );
+            }
+        }
+        assert_eq!(swept[1], now[1], "an obstacle at rest keeps its shape");
+        assert_eq!(swept[0].name, "c");
     }
 
     #[test]

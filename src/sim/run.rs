@@ -42,6 +42,17 @@ pub struct RunOptions {
     pub adoption: Adoption,
     /// How the controller predicts the obstacles.
     pub prediction: Prediction,
+    /// How far ahead (s) the controller's plans go round the obstacles'
+    /// forecast sweeps; 0: not at all ([`ControllerConfig::anticipation`]).
+    pub anticipation: f64,
+}
+
+/// The controller's choices a run is made with.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Choices {
+    pub adoption: Adoption,
+    pub prediction: Prediction,
+    pub anticipation: f64,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -203,6 +214,8 @@ pub struct RunSummary {
     pub planner: String,
     pub adoption: Adoption,
     pub prediction: Prediction,
+    /// Seconds of forecast sweep the plans went round (0: none).
+    pub anticipation: f64,
     pub duration: f64,
     pub dt: f64,
     pub replan_period: f64,
@@ -337,7 +350,11 @@ pub fn run(
     run_with(
         &setup,
         planner,
-        (options.adoption, options.prediction),
+        Choices {
+            adoption: options.adoption,
+            prediction: options.prediction,
+            anticipation: options.anticipation,
+        },
         observers,
     )
 }
@@ -374,11 +391,11 @@ impl RunOptions {
 pub fn run_with(
     setup: &Setup,
     planner: Box<dyn PathPlanner>,
-    (adoption, prediction): (Adoption, Prediction),
+    choices: Choices,
     observers: &mut [&mut dyn Observer],
 ) -> Result<RunSummary, RunError> {
     let started = Instant::now();
-    let mut run = Run::new(setup, planner, adoption, prediction)?;
+    let mut run = Run::new(setup, planner, choices)?;
     for step in 1..=run.steps {
         if run.step(step, observers)? == Flow::Diverged {
             break;
@@ -417,23 +434,24 @@ impl<'a> Run<'a> {
     fn new(
         setup: &'a Setup,
         planner: Box<dyn PathPlanner>,
-        adoption: Adoption,
-        prediction: Prediction,
+        choices: Choices,
     ) -> Result<Self, RunError> {
         let (scene, robot) = (&setup.scene, &setup.robot);
         let world = SimWorld::new(scene, robot, &setup.urdf)?;
         let every = (scene.replan_period / scene.dt).round().max(1.0) as usize;
-        let config = ControllerConfig::new(scene, robot, adoption, every as f64 * scene.dt);
+        let mut config =
+            ControllerConfig::new(scene, robot, choices.adoption, every as f64 * scene.dt);
+        config.anticipation = choices.anticipation;
         let controller = Controller::new(
             planner,
             robot,
             scene.task.start,
             scene.task.start_direction,
             config,
-            Forecast::new(prediction, scene),
+            Forecast::new(choices.prediction, scene),
         );
         let steps = (scene.duration / scene.dt).round() as usize;
-        let summary = SummaryBuilder::new(setup, &controller, (adoption, prediction), steps, every);
+        let summary = SummaryBuilder::new(setup, &controller, choices, steps, every);
         Ok(Self {
             scene,
             robot,
@@ -605,7 +623,7 @@ impl<'a> SummaryBuilder<'a> {
     fn new(
         setup: &'a Setup,
         controller: &Controller,
-        (adoption, prediction): (Adoption, Prediction),
+        choices: Choices,
         steps: usize,
         every: usize,
     ) -> Self {
@@ -615,8 +633,9 @@ impl<'a> SummaryBuilder<'a> {
             units: scene.units,
             robot: setup.robot.name.clone(),
             planner: controller.planner_name().to_string(),
-            adoption,
-            prediction,
+            adoption: choices.adoption,
+            prediction: choices.prediction,
+            anticipation: choices.anticipation,
             duration: scene.duration,
             dt: scene.dt,
             replan_period: every as f64 * scene.dt,

@@ -63,6 +63,8 @@ pub struct StressOptions {
     /// Write every scene to `out`, not only the failing ones.
     pub write_all: bool,
     pub robot: PathBuf,
+    /// The controller's anticipation in every run (s; 0: none).
+    pub anticipation: f64,
 }
 
 /// One instant of the completeness check.
@@ -279,7 +281,7 @@ pub fn evaluate(
             Err(e) => outcome.failures.push(format!("t = {t:.2} s: {e}")),
         }
     }
-    match run_scene(&setup) {
+    match run_scene(&setup, options.anticipation) {
         Ok(r) => {
             run_failures(&r, scene, &mut outcome.failures);
             outcome.run = Some(r);
@@ -352,8 +354,12 @@ fn valid(pieces: &[crate::planner::Bezier], problem: &PlanningProblem, margin: f
     check_path(pieces, problem, margin).is_valid()
 }
 
-fn run_scene(setup: &Setup) -> Result<RunOutcome, RunError> {
-    let s = run(setup, &RunOptions::default(), &mut [])?;
+fn run_scene(setup: &Setup, anticipation: f64) -> Result<RunOutcome, RunError> {
+    let options = RunOptions {
+        anticipation,
+        ..RunOptions::default()
+    };
+    let s = run(setup, &options, &mut [])?;
     Ok(RunOutcome {
         min_clearance: s.min_clearance.value,
         min_clearance_t: s.min_clearance.t,
