@@ -62,6 +62,16 @@ fn shipped_scenes_name_their_robot_relative_to_themselves() {
     assert!(scenes >= 30, "{scenes} scenes");
 }
 
+/// A shipped scene run with `anticipation` seconds of forecast sweep.
+fn run_anticipating(name: &str, anticipation: f64) -> RunSummary {
+    let setup = Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"));
+    let options = RunOptions {
+        anticipation,
+        ..RunOptions::default()
+    };
+    run(&setup, &options, &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
 fn run_scene(name: &str) -> RunSummary {
     let setup = Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"));
     run(&setup, &RunOptions::default(), &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -634,14 +644,21 @@ fn reversal_after_an_urgent_switch_rotating_keeps_the_distance() {
 /// sweep: the body stays at x_end.
 #[test]
 fn circling_disc_beside_the_bowed_curve_circles_stays_at_x_end_with_anticipation() {
-    let setup = Setup::load("circling_disc_beside_the_bowed_curve_circles", None)
-        .unwrap_or_else(|e| panic!("{e}"));
-    let options = RunOptions {
-        anticipation: 4.0,
-        ..RunOptions::default()
-    };
-    let s = run(&setup, &options, &mut []).unwrap_or_else(|e| panic!("{e}"));
+    let s = run_anticipating("circling_disc_beside_the_bowed_curve_circles", 4.0);
     assert_kept_the_distance(&s);
     assert_eq!(s.retreats, 0, "{:?}", s.intervals);
     assert_tip_at_end_at_least(&s, 0.99);
+}
+
+/// Open case from `gtvp stress --seed 4242 --anticipate 4`
+/// (stress_blocked_4242_298): deployed on plans round the sweeps, the body
+/// met a moment at 53.92 s with no command keeping the safety distance in
+/// the forecast although the approach was avoidable, and came to 11.1 mm.
+/// The default controller keeps 29.2 mm there (its runs of every shipped
+/// scene are above).
+#[test]
+#[ignore = "open: with --anticipate 4 the body comes to 11.1 mm (README, Anticipation)"]
+fn no_way_out_after_anticipation_blocked_keeps_the_distance_with_anticipation() {
+    let s = run_anticipating("no_way_out_after_anticipation_blocked", 4.0);
+    assert_kept_the_distance(&s);
 }

@@ -217,6 +217,13 @@ fn write_scenes(outcomes: &[SceneOutcome], options: &StressOptions) -> Result<()
         for f in &o.failures {
             text.push_str(&format!("# failed: {f}\n"));
         }
+        if options.anticipation > 0.0 && !o.failures.is_empty() {
+            // The file cannot carry the flag the run was made with.
+            text.push_str(&format!(
+                "# run with `gtvp scene FILE --anticipate {}` to repeat it\n",
+                options.anticipation
+            ));
+        }
         text.push_str(&o.text);
         std::fs::write(&path, text).map_err(io(&path))?;
     }
