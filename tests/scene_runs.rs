@@ -662,3 +662,14 @@ fn no_way_out_after_anticipation_blocked_keeps_the_distance_with_anticipation() 
     let s = run_anticipating("no_way_out_after_anticipation_blocked", 4.0);
     assert_kept_the_distance(&s);
 }
+
+/// Open case from `gtvp stress --seed 2417 --anticipate 4`
+/// (stress_blocked_2417_138): with anticipation an approach too fast to
+/// retract from (listed unavoidable) brings the body to 0.0 mm; the default
+/// controller keeps 27.3 mm.
+#[test]
+#[ignore = "open: with --anticipate 4 the body comes to 0.0 mm (README, Anticipation)"]
+fn no_way_out_after_anticipation_2_blocked_keeps_the_distance_with_anticipation() {
+    let s = run_anticipating("no_way_out_after_anticipation_2_blocked", 4.0);
+    assert_kept_the_distance(&s);
+}
