@@ -901,11 +901,15 @@ impl Controller {
             let saved = (self.extra_margin, self.planner.fork());
             let placed = self.plan_and_place_on(&swept);
             let near = placed.plan.margin + self.link_lengths_max;
-            let keeps_sides = placed.body.as_ref().is_some_and(|(_, path, _)| {
-                !switches_sides(&self.last_plan, path, &problem.obstacles, near)
-                    && self.mapping.placement_jump(path).is_none()
-            });
-            if keeps_sides && placed.followable && placed.clear >= self.adoption_floor() {
+            // The cheap tests first: the placement sweep is the costly one.
+            let takeable = placed.followable
+                && placed.clear >= self.adoption_floor()
+                && placed.body.as_ref().is_some_and(|(_, path, _)| {
+                    let keeps_sides =
+                        !switches_sides(&self.last_plan, path, &problem.obstacles, near);
+                    keeps_sides && self.mapping.placement_jump(path).is_none()
+                });
+            if takeable {
                 return Some(placed);
             }
             (self.extra_margin, self.planner) = saved;
