@@ -650,26 +650,35 @@ fn circling_disc_beside_the_bowed_curve_circles_stays_at_x_end_with_anticipation
     assert_tip_at_end_at_least(&s, 0.99);
 }
 
-/// Open case from `gtvp stress --seed 4242 --anticipate 4`
-/// (stress_blocked_4242_298): deployed on plans round the sweeps, the body
-/// met a moment at 53.92 s with no command keeping the safety distance in
-/// the forecast although the approach was avoidable, and came to 11.1 mm.
-/// The default controller keeps 29.2 mm there (its runs of every shipped
-/// scene are above).
+/// Regression from `gtvp stress --seed 4242 --anticipate 4`
+/// (stress_blocked_4242_298): the walls stop at 53.85 s, and the finite
+/// differences across the stop read as an acceleration that turned o2
+/// back at the body in the forecast; no command kept the distance there,
+/// and the body, deployed on plans round the sweeps, retreated past o4 to
+/// 11.1 mm. With the manoeuvre seen as one, both controllers keep it.
 #[test]
-#[ignore = "open: with --anticipate 4 the body comes to 11.1 mm (README, Anticipation)"]
-fn no_way_out_after_anticipation_blocked_keeps_the_distance_with_anticipation() {
-    let s = run_anticipating("no_way_out_after_anticipation_blocked", 4.0);
-    assert_kept_the_distance(&s);
+fn wall_stopping_read_as_turning_back_blocked_keeps_the_distance() {
+    for s in [
+        run_anticipating("wall_stopping_read_as_turning_back_blocked", 4.0),
+        run_scene("wall_stopping_read_as_turning_back_blocked"),
+    ] {
+        assert_kept_the_distance(&s);
+        assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    }
 }
 
-/// Open case from `gtvp stress --seed 2417 --anticipate 4`
-/// (stress_blocked_2417_138): with anticipation an approach too fast to
-/// retract from (listed unavoidable) brings the body to 0.0 mm; the default
-/// controller keeps 27.3 mm.
+/// Regression from `gtvp stress --seed 2417 --anticipate 4`
+/// (stress_blocked_2417_138): a wall at rest beside the body starts at
+/// 42 mm/s; read across the start as accelerating at 0.8 m/s², it was
+/// forecast too fast to retract from, and the retreat came to 0.0 mm. At
+/// its own speed it leaves the anticipating body time to move onto a new
+/// plan. The default controller, elsewhere when the wall starts, still
+/// finds no command that keeps the distance in the forecast and lists it;
+/// it keeps the distance all the same.
 #[test]
-#[ignore = "open: with --anticipate 4 the body comes to 0.0 mm (README, Anticipation)"]
-fn no_way_out_after_anticipation_2_blocked_keeps_the_distance_with_anticipation() {
-    let s = run_anticipating("no_way_out_after_anticipation_2_blocked", 4.0);
+fn wall_starting_beside_the_body_blocked_keeps_the_distance() {
+    let s = run_anticipating("wall_starting_beside_the_body_blocked", 4.0);
     assert_kept_the_distance(&s);
+    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert_kept_the_distance(&run_scene("wall_starting_beside_the_body_blocked"));
 }

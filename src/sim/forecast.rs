@@ -13,7 +13,11 @@
 //! circling obstacles and for those accelerating uniformly along a line,
 //! within the third-order term for other motions, oscillating or curved
 //! (the controller decides again every replan). Below `MIN_TURNING_SPEED` the
-//! heading is not defined and the shift is v τ + a τ² / 2.
+//! heading is not defined and the shift is v τ + a τ² / 2. The acceleration
+//! is used only while the last three estimates agree within
+//! `MANOEUVRE_JERK`: across a manoeuvre (a kink in the motion, a wall that
+//! starts or stops) the differences read as a large acceleration that is not
+//! there, and the prediction is the newest velocity alone until they agree.
 //!
 //! `Prediction::Laws` reads the scene's motion laws instead: an oracle to
 //! compare against (`--predict laws`), not what a robot could do.
@@ -36,6 +40,12 @@ const SWEEP_STILL: f64 = 0.005;
 /// Below this speed (m/s) an obstacle's heading is not defined well enough
 /// to turn: it is predicted by v τ + a τ² / 2.
 const MIN_TURNING_SPEED: f64 = 1e-3;
+/// Successive acceleration estimates that differ by more than this jerk
+/// (m/s³) mark a manoeuvre, a kink in the motion: 20 times the largest
+/// jerk of a circling or oscillating obstacle of the stress families
+/// (v ω² at 50 mm/s round 100 mm), while a kink of 0.6 mm/s already
+/// exceeds it.
+const MANOEUVRE_JERK: f64 = 0.25;
 
 /// How the controller predicts obstacles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
@@ -85,6 +95,10 @@ struct Track {
     history: Vec<Observed>,
     velocity: Vec2,
     acceleration: Vec2,
+    /// The last three acceleration estimates by finite differences (time,
+    /// value), oldest first: `acceleration` is the newest only while they
+    /// agree ([`MANOEUVRE_JERK`]).
+    accelerations: Vec<(f64, Vec2)>,
     omega: f64,
     /// When the velocity and acceleration were estimated (the newest
     /// observation in `history`, up to [`SPACING`] before `t`).
@@ -161,6 +175,7 @@ impl Forecast {
                                 }],
                                 velocity: Vec2::zeros(),
                                 acceleration: Vec2::zeros(),
+                                accelerations: Vec::new(),
                                 omega: 0.0,
                                 estimated_at: t,
                                 reach,
@@ -352,13 +367,43 @@ impl Track {
                 // one, the acceleration's direction lagged a circling
                 // obstacle's turn, which read as a tangential acceleration:
                 // 3.6 mm off a 0.2 m circle 6 s ahead.
-                self.acceleration = (v2 - v1) / (0.5 * (before + after));
-                self.velocity = (v1 * after + v2 * before) / (before + after);
-                self.estimated_at = h[1].t;
+                let acceleration = (v2 - v1) / (0.5 * (before + after));
+                self.accelerations.push((h[1].t, acceleration));
+                if self.accelerations.len() > 3 {
+                    self.accelerations.remove(0);
+                }
+                if self.acceleration_is_steady() {
+                    self.acceleration = acceleration;
+                    self.velocity = (v1 * after + v2 * before) / (before + after);
+                    self.estimated_at = h[1].t;
+                } else {
+                    // A manoeuvre (a wall that starts or stops, a law with a
+                    // kink): the differences across it read as an
+                    // acceleration of up to the velocity's change over
+                    // `SPACING`, 0.8 m/s² for a wall stopping from 39 mm/s,
+                    // and carried seconds ahead it turned the wall back at
+                    // the body (no_way_out_after_anticipation_blocked). The
+                    // newest velocity, without acceleration, until the
+                    // estimates agree again.
+                    self.acceleration = Vec2::zeros();
+                    self.velocity = v2;
+                    self.estimated_at = h[2].t;
+                }
                 self.omega = w2;
             }
             _ => {}
         }
+    }
+
+    /// Whether the last three acceleration estimates agree within
+    /// [`MANOEUVRE_JERK`] (fewer than three: not yet known to).
+    fn acceleration_is_steady(&self) -> bool {
+        let a = &self.accelerations;
+        a.len() == 3
+            && a.windows(2).all(|w| {
+                let ((t0, a0), (t1, a1)) = (w[0], w[1]);
+                (a1 - a0).norm() <= MANOEUVRE_JERK * (t1 - t0)
+            })
     }
 
     /// How far the reference point moves in `tau` seconds: along a heading
@@ -582,5 +627,47 @@ mod tests {
         assert!(e < 6e-3, "{e}");
         let accelerating = |t: f64| disc(Vec2::new(0.6, -0.8) * (0.1 * t + 0.02 * t * t));
         assert!(centre_error(accelerating, 3.0) < 1e-6);
+    }
+
+    /// A wall that stops (from 39 mm/s, as in
+    /// no_way_out_after_anticipation_blocked) is never forecast to turn back,
+    /// and 0.2 s after it stopped it is forecast at rest; one that starts is
+    /// forecast at its new speed as soon.
+    #[test]
+    fn a_wall_that_stops_or_starts_is_not_forecast_to_turn_back() {
+        let ramp = |t: f64, t0: f64, t1: f64| (t.clamp(t0, t1) - t0) * 0.039;
+        let stopping = |t: f64| disc(Vec2::new(0.0, -ramp(t, 0.0, 1.0)));
+        let starting = |t: f64| disc(Vec2::new(0.0, -ramp(t, 1.0, 9.0)));
+        for (name, at) in [
+            ("stopping", &stopping as &dyn Fn(f64) -> Obstacle),
+            ("starting", &starting),
+        ] {
+            let mut f = Forecast(Source::Observed { tracks: vec![] });
+            for k in 0..=90 {
+                let t = k as f64 / 60.0;
+                f.observe(t, &[at(t)]);
+                let (c, _) = f.circle_at(0, 3.0).expect("one obstacle");
+                let WorldShape::Circle { center: now, .. } = at(t).shape else {
+                    panic!("a disc")
+                };
+                // Never forecast to move up (against the wall's motion) nor
+                // faster than it moves.
+                let shift = c - now;
+                assert!(shift.y <= 1e-9, "{name} t = {t:.3}: forecast {shift:?}");
+                assert!(
+                    shift.norm() <= 0.039 * 3.0 + 1e-9,
+                    "{name} t = {t:.3}: {shift:?}"
+                );
+                if t >= 1.2 {
+                    let WorldShape::Circle { center: truth, .. } = at(t + 3.0).shape else {
+                        panic!("a disc")
+                    };
+                    assert!(
+                        (c - truth).norm() < 1e-6,
+                        "{name} t = {t:.3}: {c:?} vs {truth:?}"
+                    );
+                }
+            }
+        }
     }
 }
