@@ -63,6 +63,20 @@ impl PlanningProblem {
         self.units = units;
         self
     }
+
+    /// The same task among other obstacles (predicted, or swept over a
+    /// horizon), without copying this problem's.
+    pub fn among(&self, obstacles: Vec<Obstacle>) -> Self {
+        Self {
+            start: self.start,
+            start_direction: self.start_direction,
+            end: self.end,
+            end_direction: self.end_direction,
+            obstacles,
+            bounds: self.bounds,
+            units: self.units,
+        }
+    }
 }
 
 /// An axis-aligned box of the plane (m): OMPL's state-space bounds.

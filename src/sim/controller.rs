@@ -891,14 +891,16 @@ impl Controller {
         if self.config.anticipation <= 0.0 || self.config.adoption != Adoption::Checked {
             return None;
         }
-        for share in SWEEP_SHARES {
-            let swept = PlanningProblem {
-                obstacles: self
-                    .forecast
-                    .swept(&problem.obstacles, share * self.config.anticipation),
-                ..problem.clone()
-            };
-            let saved = (self.extra_margin, self.planner.fork());
+        // What a level that is not taken must leave as it found: the raise
+        // and the planner's memory (sides, route). One copy, and another
+        // only for a level after one that failed.
+        let (margin, planner) = (self.extra_margin, self.planner.fork());
+        for (level, share) in SWEEP_SHARES.into_iter().enumerate() {
+            if level > 0 {
+                (self.extra_margin, self.planner) = (margin, planner.fork());
+            }
+            let horizon = share * self.config.anticipation;
+            let swept = problem.among(self.forecast.swept(&problem.obstacles, horizon));
             let placed = self.plan_and_place_on(&swept);
             let near = placed.plan.margin + self.link_lengths_max;
             // The cheap tests first: the placement sweep is the costly one.
@@ -912,8 +914,8 @@ impl Controller {
             if takeable {
                 return Some(placed);
             }
-            (self.extra_margin, self.planner) = saved;
         }
+        (self.extra_margin, self.planner) = (margin, planner);
         None
     }
 
@@ -1565,10 +1567,7 @@ impl Controller {
                     shape: self.forecast.shape_or(i, tau, &o.shape),
                 })
                 .collect();
-            let predicted = PlanningProblem {
-                obstacles,
-                ..problem.clone()
-            };
+            let predicted = problem.among(obstacles);
             // Infeasible ahead says little (the quick plan has no fallback):
             // look further, but replanning is then no proven way out.
             let Some(plan) = fork.plan_ahead(&predicted).filter(|p| p.is_feasible()) else {
