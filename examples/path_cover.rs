@@ -23,11 +23,10 @@
 //! is judged against where the obstacles will be) is what no controller has.
 //!
 //! `cargo run --release --example path_cover -- SCENE FROM`
-use gtvp::geometry::Vec2;
-use gtvp::geometry::distance::point_segment_distance;
 use gtvp::planner::bezier::sample_path;
 use gtvp::planner::validity::check_path;
 use gtvp::planner::{PathPlanner, PlanningProblem};
+use gtvp::robot::ArcLengthPath;
 use gtvp::scene::Setup;
 use gtvp::sim::controller::{DEFORM_LIMIT_AT_END, JUMP_LIMIT};
 
@@ -40,16 +39,15 @@ const SPACING: f64 = 0.02;
 
 struct Candidate {
     planned_at: f64,
-    samples: Vec<Vec2>,
-    /// Arc length at each sample (m).
-    arc: Vec<f64>,
+    /// The plan sampled every [`SPACING`].
+    path: ArcLengthPath,
     /// Whether the path is valid at each instant.
     valid: Vec<bool>,
 }
 
 impl Candidate {
     fn length(&self) -> f64 {
-        self.arc.last().copied().unwrap_or(0.0)
+        self.path.length()
     }
 }
 
@@ -105,19 +103,14 @@ fn candidates(
         if j % KEEP != 0 || !plan.is_feasible() {
             continue;
         }
-        let samples = sample_path(&plan.pieces, SPACING);
-        let mut arc = vec![0.0];
-        for w in samples.windows(2) {
-            arc.push(arc[arc.len() - 1] + (w[1] - w[0]).norm());
-        }
+        let path = ArcLengthPath::from_points(sample_path(&plan.pieces, SPACING));
         let valid = problems
             .iter()
             .map(|p| check_path(&plan.pieces, p, margin).is_valid())
             .collect();
         out.push(Candidate {
             planned_at: j as f64 * PERIOD,
-            samples,
-            arc,
+            path,
             valid,
         });
     }
@@ -191,14 +184,19 @@ impl Costs {
 /// else retracting along `a` to where `b` departs from it by more than the
 /// jump limit, then deploying along `b`.
 fn change_cost(a: &Candidate, b: &Candidate, retreat: f64, deploy: f64) -> f64 {
-    let gap = |p: Vec2, q: &Candidate| {
-        q.samples
-            .windows(2)
-            .map(|w| point_segment_distance(p, w[0], w[1]))
-            .fold(f64::INFINITY, f64::min)
+    // Each sample's distance from the other path.
+    let gaps = |from: &Candidate, to: &Candidate| -> Vec<f64> {
+        let to = &to.path;
+        from.path
+            .points()
+            .iter()
+            .map(|&p| {
+                to.nearest(p, f64::INFINITY)
+                    .map_or(f64::INFINITY, |n| n.distance)
+            })
+            .collect()
     };
-    let gaps_a: Vec<f64> = a.samples.iter().map(|&p| gap(p, b)).collect();
-    let gaps_b: Vec<f64> = b.samples.iter().map(|&p| gap(p, a)).collect();
+    let (gaps_a, gaps_b) = (gaps(a, b), gaps(b, a));
     let widest = gaps_a.iter().chain(&gaps_b).copied().fold(0.0, f64::max);
     if widest <= DEFORM_LIMIT_AT_END {
         return 0.0;
@@ -206,7 +204,7 @@ fn change_cost(a: &Candidate, b: &Candidate, retreat: f64, deploy: f64) -> f64 {
     let part = |gaps: &[f64], c: &Candidate| {
         gaps.iter()
             .position(|&g| g > JUMP_LIMIT)
-            .map_or(c.length(), |i| c.arc[i])
+            .map_or(c.length(), |i| c.path.arc_lengths()[i])
     };
     let s = part(&gaps_a, a).min(part(&gaps_b, b));
     (a.length() - s).max(0.0) / retreat + (b.length() - s).max(0.0) / deploy

@@ -89,6 +89,11 @@ impl ArcLengthPath {
         &self.points
     }
 
+    /// The arc length from the start to each of [`Self::points`].
+    pub fn arc_lengths(&self) -> &[f64] {
+        &self.s
+    }
+
     /// The point at arc length `s` (clamped to the path).
     pub fn at(&self, s: f64) -> Vec2 {
         let i = self.segment_at(s);
