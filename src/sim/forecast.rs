@@ -382,7 +382,7 @@ impl Track {
                     // acceleration of up to the velocity's change over
                     // `SPACING`, 0.8 m/s² for a wall stopping from 39 mm/s,
                     // and carried seconds ahead it turned the wall back at
-                    // the body (no_way_out_after_anticipation_blocked). The
+                    // the body (wall_stopping_read_as_turning_back_blocked). The
                     // newest velocity, without acceleration, until the
                     // estimates agree again.
                     self.acceleration = Vec2::zeros();
@@ -630,7 +630,7 @@ mod tests {
     }
 
     /// A wall that stops (from 39 mm/s, as in
-    /// no_way_out_after_anticipation_blocked) is never forecast to turn back,
+    /// wall_stopping_read_as_turning_back_blocked) is never forecast to turn back,
     /// and 0.2 s after it stopped it is forecast at rest; one that starts is
     /// forecast at its new speed as soon.
     #[test]
