@@ -72,9 +72,9 @@ fn run_anticipating(name: &str, anticipation: f64) -> RunSummary {
     run(&setup, &options, &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
+/// A shipped scene run with the default options (no anticipation).
 fn run_scene(name: &str) -> RunSummary {
-    let setup = Setup::load(name, None).unwrap_or_else(|e| panic!("{e}"));
-    run(&setup, &RunOptions::default(), &mut []).unwrap_or_else(|e| panic!("{name}: {e}"))
+    run_anticipating(name, RunOptions::default().anticipation)
 }
 
 /// The acceptance of a scene the snake must complete: clearance at every
