@@ -682,3 +682,16 @@ fn wall_starting_beside_the_body_blocked_keeps_the_distance() {
     assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
     assert_kept_the_distance(&run_scene("wall_starting_beside_the_body_blocked"));
 }
+
+/// Regression from `gtvp stress --seed 5151` (stress_l_shapes_5151_233)
+/// with a build, not kept, that deployed again at twice the task's speed
+/// once the tip had reached x_end: turning from a retreat straight to
+/// 0.4 m/s, the body turned back and forth 40 mm at a time and its links
+/// whipped to 11.3 mm at t = 42.50 s. Back at the task's speed it keeps
+/// 31.1 mm, and no moment is left without a safe command.
+#[test]
+fn turning_back_on_a_fast_return_l_shapes_keeps_the_distance() {
+    let s = run_scene("turning_back_on_a_fast_return_l_shapes");
+    assert_kept_the_distance(&s);
+    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+}
