@@ -695,3 +695,22 @@ fn turning_back_on_a_fast_return_l_shapes_keeps_the_distance() {
     assert_kept_the_distance(&s);
     assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
 }
+
+/// Regression from `gtvp stress --seed 31337 --anticipate 4`
+/// (stress_circles_31337_350). The default controller keeps its distance
+/// here (41.8 mm).
+#[test]
+fn retreat_with_anticipation_circles_keeps_the_distance_by_default() {
+    let s = run_scene("retreat_with_anticipation_circles");
+    assert_kept_the_distance(&s);
+    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+}
+
+/// Open case: with `--anticipate 4` the body retreats from 41.3 s to 45.4 s
+/// and link18 comes to 12.6 mm of o3 at t = 43.00 s, although the forecast
+/// found a safe command at every moment.
+#[test]
+#[ignore = "open: anticipation comes to 12.6 mm here (stress_circles_31337_350)"]
+fn retreat_with_anticipation_circles_keeps_the_distance_with_anticipation() {
+    assert_kept_the_distance(&run_anticipating("retreat_with_anticipation_circles", 4.0));
+}
