@@ -26,6 +26,12 @@ fn assert_kept_the_distance(s: &RunSummary) {
     assert_eq!(s.below_safety_steps, 0, "{}", s.scene);
 }
 
+/// [`assert_kept_the_distance`], with no approach listed as unavoidable.
+fn assert_kept_the_distance_with_none_unavoidable(s: &RunSummary) {
+    assert_kept_the_distance(s);
+    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+}
+
 /// The task's share: of the time with a plan after the tip first reached
 /// x_end, at least `share` with the tip there (0 when it never got there).
 fn assert_tip_at_end_at_least(s: &RunSummary, share: f64) {
@@ -259,8 +265,7 @@ fn kinked_circles_refuses_paths_the_joints_cannot_follow() {
 #[test]
 fn star_crossing_late_leaves_before_the_switch() {
     let s = run_scene("star_crossing_late");
-    assert_kept_the_distance(&s);
-    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert_kept_the_distance_with_none_unavoidable(&s);
     assert!(s.deployed_at.is_some());
     assert_eq!(s.clamped_steps, 0);
 }
@@ -288,8 +293,7 @@ fn orbit_jump_circles_deforms_when_the_retreat_would_touch() {
 #[test]
 fn orbiting_octagon_near_the_end_deforms_when_the_retreat_is_inside_the_buffer() {
     let s = run_scene("orbiting_octagon_near_the_end");
-    assert_kept_the_distance(&s);
-    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert_kept_the_distance_with_none_unavoidable(&s);
     assert!(s.deformations >= 1, "{} deformations", s.deformations);
     assert_eq!(s.clamped_steps, 0);
 }
@@ -620,8 +624,7 @@ y = "-0.1 + 0.06*sin(π*t/20)"
 #[test]
 fn retreat_turned_back_near_the_end_stars_keeps_a_safe_command() {
     let s = run_scene("retreat_turned_back_near_the_end_stars");
-    assert_kept_the_distance(&s);
-    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert_kept_the_distance_with_none_unavoidable(&s);
     assert_eq!(s.check_failures(), Vec::<String>::new());
 }
 
@@ -633,8 +636,7 @@ fn retreat_turned_back_near_the_end_stars_keeps_a_safe_command() {
 #[test]
 fn reversal_after_an_urgent_switch_rotating_keeps_the_distance() {
     let s = run_scene("reversal_after_an_urgent_switch_rotating");
-    assert_kept_the_distance(&s);
-    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert_kept_the_distance_with_none_unavoidable(&s);
 }
 
 /// Regression from `gtvp stress --seed 2` (stress_circles_2_160): a disc
@@ -662,8 +664,7 @@ fn wall_stopping_read_as_turning_back_blocked_keeps_the_distance() {
         run_anticipating("wall_stopping_read_as_turning_back_blocked", 4.0),
         run_scene("wall_stopping_read_as_turning_back_blocked"),
     ] {
-        assert_kept_the_distance(&s);
-        assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+        assert_kept_the_distance_with_none_unavoidable(&s);
     }
 }
 
@@ -678,8 +679,7 @@ fn wall_stopping_read_as_turning_back_blocked_keeps_the_distance() {
 #[test]
 fn wall_starting_beside_the_body_blocked_keeps_the_distance() {
     let s = run_anticipating("wall_starting_beside_the_body_blocked", 4.0);
-    assert_kept_the_distance(&s);
-    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert_kept_the_distance_with_none_unavoidable(&s);
     assert_kept_the_distance(&run_scene("wall_starting_beside_the_body_blocked"));
 }
 
@@ -692,8 +692,7 @@ fn wall_starting_beside_the_body_blocked_keeps_the_distance() {
 #[test]
 fn turning_back_on_a_fast_return_l_shapes_keeps_the_distance() {
     let s = run_scene("turning_back_on_a_fast_return_l_shapes");
-    assert_kept_the_distance(&s);
-    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert_kept_the_distance_with_none_unavoidable(&s);
 }
 
 /// Regression from `gtvp stress --seed 31337 --anticipate 4`
@@ -702,8 +701,7 @@ fn turning_back_on_a_fast_return_l_shapes_keeps_the_distance() {
 #[test]
 fn retreat_with_anticipation_circles_keeps_the_distance_by_default() {
     let s = run_scene("retreat_with_anticipation_circles");
-    assert_kept_the_distance(&s);
-    assert!(s.unavoidable.is_empty(), "{:?}", s.unavoidable);
+    assert_kept_the_distance_with_none_unavoidable(&s);
 }
 
 /// Open case: with `--anticipate 4` the body retreats from 41.3 s to 45.4 s
