@@ -704,11 +704,13 @@ fn retreat_with_anticipation_circles_keeps_the_distance_by_default() {
     assert_kept_the_distance_with_none_unavoidable(&s);
 }
 
-/// Open case: with `--anticipate 4` the body retreats from 41.3 s to 45.4 s
-/// and link18 comes to 12.6 mm of o3 at t = 43.00 s, although the forecast
-/// found a safe command at every moment.
+/// With `--anticipate 4` the body at x_end lies on a path round o3's sweep
+/// with sharp bends; at rest it lags nothing, and its retreat was forecast
+/// 21.1 mm clear with no lag allowed for. Retreating, the nodes whipped
+/// round the bends, lagged by up to 17.8 mm, and link18 came to 12.6 mm of
+/// o3 at t = 43.00 s. The forecast now allows for the lag of the sharpest
+/// turn (`WHIP_LAG`): the retreat starts at 40.92 s, not 41.32, and keeps 31.0 mm.
 #[test]
-#[ignore = "open: anticipation comes to 12.6 mm here (stress_circles_31337_350)"]
 fn retreat_with_anticipation_circles_keeps_the_distance_with_anticipation() {
     assert_kept_the_distance(&run_anticipating("retreat_with_anticipation_circles", 4.0));
 }

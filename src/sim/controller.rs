@@ -37,7 +37,9 @@
 //! deploys again only with a retreat checked. A body brought there by them alone keeps
 //! following fresh plans that place it with room while no retreat is
 //! foreseen safe. A hold allows for the lag measured in retreats, the
-//! motion it ends in. A plan refused only for what is foreseen (it is
+//! motion it ends in, and every forecast for the lag its sharpest turns
+//! will add (`WHIP_LAG`): a body at rest lags nothing, but its retreat
+//! over sharp bends may. A plan refused only for what is foreseen (it is
 //! certified on the obstacles as they are, on the same sides; a move beyond
 //! the jump limit only when it passed as a deformation) becomes the
 //! path the body holds or retreats along when retreating along the held
@@ -150,6 +152,22 @@ const LAG_CAP: f64 = 0.02;
 fn lag_held(held: f64, measured: f64) -> f64 {
     measured.min(LAG_CAP).max(held * LAG_DECAY)
 }
+
+/// The lag (m) a key node shows per retreat speed by which its velocity
+/// turns within one forecast step beyond the retreat speed. A body at rest
+/// shows no lag, and the forecast of its way out counted none; retreating,
+/// each node whips round the sharp bends of the body's path, and the
+/// links lagged their targets by up to 17.8 mm and came 7.5 mm nearer the
+/// obstacle than forecast (retreat_with_anticipation_circles, with
+/// `--anticipate 4`: turns of 1.8 m/s at 0.6 m/s, 12.6 mm at t = 43.00 s).
+/// Measured peaks of the lag in retreats against the sharpest turn
+/// forecast: 14.2 mm for 1.25 m/s (lagging_retreat_after_a_hold_tilted),
+/// 8.1 mm for 1.5 (kinked_circles), 5.8 for 0.92 (stress_mixed_2_489), all
+/// at a retreat speed of 0.6 m/s; 13 mm per retreat speed covers them.
+/// Turns up to the retreat speed add nothing: five_obstacles' sharpest is
+/// 0.39 m/s, and the 15 one-class scenes of seed 2 short of 95 % at x_end
+/// turn by at most 0.42 m/s, but for one (0.92).
+const WHIP_LAG: f64 = 0.013;
 
 /// The forecast looks no further than this (s), however slow the retreat.
 const MAX_HORIZON: f64 = 10.0;
@@ -1715,18 +1733,22 @@ impl Controller {
         let mut placements = self.placements.borrow_mut();
         let placed = placements.of(path, s0, (speed, first));
         let mut retracted_at = None;
+        // The lag the sharpest turn so far adds to the measured one (m).
+        let mut whip_lag: f64 = 0.0;
         for k in 0..=steps {
             let tau = k as f64 * PREDICT_STEP;
             if k == placed.len() {
                 self.place_next(placed, (path, s0), tau, (speed, first));
             }
+            whip_lag = whip_lag.max(self.whip_lag(placed.whip(k, PREDICT_STEP)));
             let (s, body) = placed.step(k);
             let (body_box, body) = (body.bounds, &body.targets);
             for &i in &relevant {
                 // An obstacle whose circle cannot come nearer than the worst
                 // so far is not placed (the slack covers rounding in placing it).
                 let far = self.forecast.circle_at(i, tau).is_some_and(|(c, r)| {
-                    point_box_distance(c, body_box) - r - self.link_radius - CIRCLE_SLACK >= worst.0
+                    let slack = self.link_radius + CIRCLE_SLACK + whip_lag;
+                    point_box_distance(c, body_box) - r - slack >= worst.0
                 });
                 if far {
                     continue;
@@ -1735,7 +1757,9 @@ impl Controller {
                     continue;
                 };
                 // Bounded by the worst so far: the same minimum, fewer exact distances.
-                let d = body_clearance_below(&body.realized, [&shape], self.link_radius, worst.0);
+                let bound = worst.0 + whip_lag;
+                let d = body_clearance_below(&body.realized, [&shape], self.link_radius, bound)
+                    - whip_lag;
                 if d < worst.0 {
                     worst = (d, Some(i));
                 }
@@ -1752,6 +1776,15 @@ impl Controller {
             }
         }
         worst
+    }
+
+    /// The lag (m) beyond the one measured that a key node turning by `whip`
+    /// (m/s) within a forecast step will show: [`WHIP_LAG`] per retreat
+    /// speed of turn beyond the retreat speed, at most [`LAG_CAP`] in all.
+    fn whip_lag(&self, whip: f64) -> f64 {
+        let retreat = self.config.retreat_speed;
+        let beyond = (whip - retreat).max(0.0) / retreat;
+        (WHIP_LAG * beyond).min(LAG_CAP - self.lag).max(0.0)
     }
 
     /// The next step of a forecast's motion (the tip from `s0` along `path`

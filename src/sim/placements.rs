@@ -75,6 +75,28 @@ impl Sequence {
         (s, &self.bodies[b])
     }
 
+    /// How sharply the body turns at step `k` (m/s): the largest change of
+    /// a key node's velocity from the step before `k` to the step into it,
+    /// over steps `dt` apart; 0 where the tip starts, stops or is retracted
+    /// in them (a start or a stop is no bend).
+    pub fn whip(&self, k: usize, dt: f64) -> f64 {
+        let Some(from) = k.checked_sub(2) else {
+            return 0.0;
+        };
+        let (a, b, c) = (self.steps[from], self.steps[from + 1], self.steps[k]);
+        let moving = a.0 != b.0 && b.0 != c.0 && a.0 > 0.0 && c.0 > 0.0;
+        if !moving {
+            return 0.0;
+        }
+        let nodes = |step: (f64, usize)| &self.bodies[step.1].targets.realized;
+        let (a, b, c) = (nodes(a), nodes(b), nodes(c));
+        a.iter()
+            .zip(b)
+            .zip(c)
+            .map(|((a, b), c)| ((c - b) - (b - a)).norm() / dt)
+            .fold(0.0, f64::max)
+    }
+
     /// The last step's tip and body; `None` before the first.
     pub fn last(&self) -> Option<(f64, &Body)> {
         self.len().checked_sub(1).map(|k| self.step(k))
@@ -120,5 +142,45 @@ impl Placements {
             }
         }
         &mut self.motions[0].1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A one-node body at `p` with the tip at arc length `s`.
+    fn at(sequence: &mut Sequence, s: f64, p: Option<Vec2>) {
+        let moved = p.map(|p| BodyTargets {
+            nodes: vec![p],
+            feed: 0.0,
+            joints: Vec::new(),
+            largest_deflection: 0.0,
+            clamped: 0,
+            realized: vec![p],
+        });
+        sequence.push(s, moved);
+    }
+
+    #[test]
+    fn a_turn_whips_and_a_straight_move_a_start_or_a_stop_does_not() {
+        let dt = 0.02;
+        let step = 0.6 * dt;
+        let mut q = Sequence::default();
+        // At rest, then straight along x, then a right-angle turn, then a stop.
+        at(&mut q, 1.0, Some(Vec2::new(0.0, 0.0)));
+        at(&mut q, 1.0, None);
+        at(&mut q, 1.0 - step, Some(Vec2::new(step, 0.0)));
+        at(&mut q, 1.0 - 2.0 * step, Some(Vec2::new(2.0 * step, 0.0)));
+        at(&mut q, 1.0 - 3.0 * step, Some(Vec2::new(3.0 * step, 0.0)));
+        at(&mut q, 1.0 - 4.0 * step, Some(Vec2::new(3.0 * step, step)));
+        at(&mut q, 1.0 - 4.0 * step, None);
+        let whips: Vec<f64> = (0..q.len()).map(|k| q.whip(k, dt)).collect();
+        // Steps 0-1 have no two moves before them, 2 starts from rest, 6 stops.
+        for k in [0, 1, 2, 3, 4, 6] {
+            assert!(whips[k].abs() < 1e-12, "step {k}: {}", whips[k]);
+        }
+        // From (0.6, 0) to (0, 0.6) m/s: a turn of 0.6 * sqrt(2).
+        assert!((whips[5] - 0.6 * 2f64.sqrt()).abs() < 1e-9, "{}", whips[5]);
     }
 }
