@@ -548,6 +548,28 @@ fn sudden_wall_is_listed_once_as_unavoidable_and_retreated_from_clear() {
     assert!(!s.check_failures().is_empty());
 }
 
+/// Two walls close the way at 47.8 mm/s from 26.49 s. The default
+/// controller's path crosses the gap near the line and keeps the distance.
+/// With `--anticipate 4` the body rests on a path round o4's sweep that dips
+/// to 210 mm below the line between the walls, 36 mm from o2 at rest. Once
+/// o2 starts, no retreat keeps the distance (0.45 s to the safety distance,
+/// 2.7 s to retract): the approach is listed once, when first observable, as
+/// unavoidable. The links touch o2 (5.8 mm deep) and `--check` fails.
+#[test]
+fn wall_closing_on_a_dipping_path_blocked_is_unavoidable_only_with_anticipation() {
+    let name = "wall_closing_on_a_dipping_path_blocked";
+    assert_kept_the_distance_with_none_unavoidable(&run_scene(name));
+    let s = run_anticipating(name, 4.0);
+    assert_eq!(s.unavoidable.len(), 1, "{:?}", s.unavoidable);
+    let e = &s.unavoidable[0];
+    assert_eq!(e.obstacle, "o2");
+    assert!(e.unavoidable && e.first_observable, "{e:?}");
+    assert!(e.t > 26.48 && e.t < 27.0, "{e:?}");
+    assert!(e.closing_speed > 0.040 && e.closing_speed < 0.060, "{e:?}");
+    assert!(e.time_to_safety < e.time_to_retract, "{e:?}");
+    assert!(!s.check_failures().is_empty());
+}
+
 /// The circle scene written in metres runs as the shipped one in
 /// millimetres, and its table speaks metres to a tenth of a millimetre
 /// (it printed "safety 0.0 m, path margin 0.1 m" before).
