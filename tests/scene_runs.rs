@@ -537,14 +537,29 @@ fn guided_stars_keeps_its_corridor() {
 #[test]
 fn sudden_wall_is_listed_once_as_unavoidable_and_retreated_from_clear() {
     let s = run_scene("sudden_wall");
+    assert_listed_once_as_unavoidable(&s, "o1", (23.19, 24.0), (0.040, 0.070));
+    assert_kept_the_distance(&s);
+}
+
+/// The run lists one approach, of `obstacle`, as unavoidable: first
+/// observable within `t` (s), closing within `closing` (m/s), reaching the
+/// safety distance before the body could retract; `--check` fails.
+fn assert_listed_once_as_unavoidable(
+    s: &RunSummary,
+    obstacle: &str,
+    t: (f64, f64),
+    closing: (f64, f64),
+) {
     assert_eq!(s.unavoidable.len(), 1, "{:?}", s.unavoidable);
     let e = &s.unavoidable[0];
-    assert_eq!(e.obstacle, "o1");
+    assert_eq!(e.obstacle, obstacle);
     assert!(e.unavoidable && e.first_observable, "{e:?}");
-    assert!(e.t > 23.19 && e.t < 24.0, "{e:?}");
-    assert!(e.closing_speed > 0.040 && e.closing_speed < 0.070, "{e:?}");
+    assert!(e.t > t.0 && e.t < t.1, "{e:?}");
+    assert!(
+        e.closing_speed > closing.0 && e.closing_speed < closing.1,
+        "{e:?}"
+    );
     assert!(e.time_to_safety < e.time_to_retract, "{e:?}");
-    assert_kept_the_distance(&s);
     assert!(!s.check_failures().is_empty());
 }
 
@@ -560,14 +575,7 @@ fn wall_closing_on_a_dipping_path_blocked_is_unavoidable_only_with_anticipation(
     let name = "wall_closing_on_a_dipping_path_blocked";
     assert_kept_the_distance_with_none_unavoidable(&run_scene(name));
     let s = run_anticipating(name, 4.0);
-    assert_eq!(s.unavoidable.len(), 1, "{:?}", s.unavoidable);
-    let e = &s.unavoidable[0];
-    assert_eq!(e.obstacle, "o2");
-    assert!(e.unavoidable && e.first_observable, "{e:?}");
-    assert!(e.t > 26.48 && e.t < 27.0, "{e:?}");
-    assert!(e.closing_speed > 0.040 && e.closing_speed < 0.060, "{e:?}");
-    assert!(e.time_to_safety < e.time_to_retract, "{e:?}");
-    assert!(!s.check_failures().is_empty());
+    assert_listed_once_as_unavoidable(&s, "o2", (26.48, 27.0), (0.040, 0.060));
 }
 
 /// The circle scene written in metres runs as the shipped one in
