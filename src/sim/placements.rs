@@ -61,6 +61,9 @@ pub struct Sequence {
     steps: Vec<(f64, usize)>,
     /// The distinct placements (a body at rest is placed once).
     bodies: Vec<Body>,
+    /// Per step, how far (m) its key nodes' move turned from the move
+    /// before ([`Sequence::whip`]), worked out once as the step is placed.
+    turns: Vec<f64>,
 }
 
 impl Sequence {
@@ -80,10 +83,16 @@ impl Sequence {
     /// over steps `dt` apart; 0 where the tip starts, stops or is retracted
     /// in them (a start or a stop is no bend).
     pub fn whip(&self, k: usize, dt: f64) -> f64 {
-        let Some(from) = k.checked_sub(2) else {
+        self.turns[k] / dt
+    }
+
+    /// The largest change (m) of a key node's move into the last step from
+    /// its move into the step before; 0 as for [`Sequence::whip`].
+    fn last_turn(&self) -> f64 {
+        let Some(from) = self.steps.len().checked_sub(3) else {
             return 0.0;
         };
-        let (a, b, c) = (self.steps[from], self.steps[from + 1], self.steps[k]);
+        let (a, b, c) = (self.steps[from], self.steps[from + 1], self.steps[from + 2]);
         let moving = a.0 != b.0 && b.0 != c.0 && a.0 > 0.0 && c.0 > 0.0;
         if !moving {
             return 0.0;
@@ -93,7 +102,7 @@ impl Sequence {
         a.iter()
             .zip(b)
             .zip(c)
-            .map(|((a, b), c)| ((c - b) - (b - a)).norm() / dt)
+            .map(|((a, b), c)| ((c - b) - (b - a)).norm())
             .fold(0.0, f64::max)
     }
 
@@ -109,6 +118,8 @@ impl Sequence {
             self.bodies.push(Body::new(targets));
         }
         self.steps.push((s, self.bodies.len().saturating_sub(1)));
+        let turn = self.last_turn();
+        self.turns.push(turn);
     }
 }
 
