@@ -443,6 +443,30 @@ fn vertex_leaving_the_hull_l_shapes_blends_at_x_end() {
     assert_tip_at_end_at_least(&s, 0.95);
 }
 
+/// Regressions from `gtvp stress` (seeds 2417, 9001 and 31337) found with a
+/// build, not kept, that let a body at x_end take same-side moves up to
+/// 250 mm while its retreat kept the floor: a 161 mm move taken on the plans
+/// ahead 5.5 s before the end (12.4 mm), a 248 mm one with a side switch
+/// already foreseen, left mid-blend for the urgent retreat (8.6 mm), and a
+/// body resting on the plans ahead alone until a 302 mm move it could not
+/// take (1.3 mm). Main keeps 32.9, 29.6 and 17.6 mm.
+#[test]
+fn large_deformations_at_x_end_keep_the_distance() {
+    for (name, closest) in [
+        ("deformation_near_the_end_l_shapes", 0.025),
+        ("deformation_with_a_switch_ahead_l_shapes", 0.025),
+        ("plans_alone_before_a_large_move_rotating", 0.016),
+    ] {
+        let s = run_scene(name);
+        assert_kept_the_distance(&s);
+        assert!(
+            s.min_clearance.value >= closest,
+            "{name}: {:?}",
+            s.min_clearance
+        );
+    }
+}
+
 /// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_454):
 /// refused a 115-125 mm move on the same side near x_end, the body retreated
 /// and took three times as long to get back (24.7 % of the time at x_end).
