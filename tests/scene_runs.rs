@@ -443,13 +443,31 @@ fn vertex_leaving_the_hull_l_shapes_blends_at_x_end() {
     assert_tip_at_end_at_least(&s, 0.95);
 }
 
+/// Regression from `gtvp stress --seed 2` (stress_tilted_2_417): at 9.7 s
+/// the plan, on the same sides, would move the body at x_end by 106.8 mm.
+/// Refused as a jump while a body at x_end took same-side moves up to
+/// 60 mm, the body retreated and redeployed (82.2 % of the time at x_end).
+/// With its retreat clear and no side switch foreseen, it blends onto the
+/// move (up to 120 mm, checked every 30 mm of it) and stays at x_end.
+#[test]
+fn same_side_move_at_x_end_tilted_blends_at_x_end() {
+    let s = run_scene("same_side_move_at_x_end_tilted");
+    assert_kept_the_distance(&s);
+    assert_eq!(s.side_switches, 0);
+    assert!(s.deformations >= 1, "{} deformations", s.deformations);
+    assert_eq!(s.retreats, 0, "{:?}", s.intervals);
+    assert_tip_at_end_at_least(&s, 0.95);
+}
+
 /// Regressions from `gtvp stress` (seeds 2417, 9001 and 31337) found with a
 /// build, not kept, that let a body at x_end take same-side moves up to
 /// 250 mm while its retreat kept the floor: a 161 mm move taken on the plans
 /// ahead 5.5 s before the end (12.4 mm), a 248 mm one with a side switch
 /// already foreseen, left mid-blend for the urgent retreat (8.6 mm), and a
 /// body resting on the plans ahead alone until a 302 mm move it could not
-/// take (1.3 mm). Main keeps 32.9, 29.6 and 17.6 mm.
+/// take (1.3 mm). Moves up to 120 mm, not while a switch is foreseen, and
+/// a last way out checked at its three bodies only: 45.0, 29.6 and 17.6 mm
+/// (32.9, 29.6 and 17.6 mm with 60 mm).
 #[test]
 fn large_deformations_at_x_end_keep_the_distance() {
     for (name, closest) in [

@@ -11,9 +11,11 @@
 //! blend keeps the distance on the predicted obstacles: as the last way out
 //! when the retreat would not keep it (up to `DEFORM_LIMIT`;
 //! `DEFORM_LIMIT_IN_BUFFER` while the retreat still keeps the bare safety
-//! distance), and, for a body at x_end, up to `DEFORM_LIMIT_AT_END` (60 mm)
-//! while the retreat keeps the floor of every command (a change in the
-//! plan's passing points moves the body that much on the same side).
+//! distance), and, for a body at x_end, up to `DEFORM_LIMIT_AT_END` (120 mm)
+//! while the retreat keeps the floor of every command and no side switch
+//! is foreseen (60 mm with one foreseen, and on plans round the forecast
+//! sweeps; a change in the plan's passing points or route moves the body
+//! that much on the same side).
 //! Otherwise the
 //! body keeps its held path: it holds still while the held body stays at
 //! least `safety_distance + hold_buffer` clear of every obstacle, and else
@@ -95,15 +97,35 @@ const DEFORM_LIMIT: f64 = 0.25;
 /// inside the buffer came to 12.6 mm; retreating kept 21.5 mm).
 const DEFORM_LIMIT_IN_BUFFER: f64 = 0.09;
 /// Largest deformation (m) a body at x_end takes while the retreat along the
-/// held path keeps the floor of every command: a plan whose passing points
-/// change (a vertex leaves the hull, a leg is split once more) moves the
-/// body by a few centimetres on the same side, and refused as a jump it
-/// sent a body at x_end back once holding for it ran out
-/// (vertex_leaving_the_hull_l_shapes: the tip at x_end 75 %, now 100 %).
-/// Taken by deploying bodies too, such moves brought three scenes of 2500
-/// below the safety distance (10.7 to 13.6 mm), two of them in the last
-/// two seconds of the run.
-pub const DEFORM_LIMIT_AT_END: f64 = 0.06;
+/// held path keeps the floor of every command and no side switch is
+/// foreseen. A plan whose passing points change (a vertex leaves the hull,
+/// a leg is split once more, a group of obstacles parts) moves the body on
+/// the same side, by a few centimetres or by a shorter route; refused as a
+/// jump, it sent a body at x_end back once holding for it ran out, and
+/// back at x_end only after the whole redeployment
+/// (vertex_leaving_the_hull_l_shapes: 75 % at x_end with 30 mm;
+/// same_side_move_at_x_end_tilted: a 106.8 mm move, 82.2 % with 60 mm,
+/// 99.2 % with this). 250 mm (stress_polygons_2_461: a 192 mm move onto a
+/// route 363 mm shorter, 64.7 % at x_end with 120 mm, 96.3 % with 250 mm)
+/// brought three scenes of 2000 below the safety distance; their scenes
+/// are regression tests (large_deformations_at_x_end_keep_the_distance).
+/// Deploying bodies do not take them (while their retreat is clear): that
+/// brought three scenes of 2500 below the safety distance (10.7 to 13.6
+/// mm), two of them in the last two seconds of the run.
+pub const DEFORM_LIMIT_AT_END: f64 = 0.12;
+/// The same with a side switch foreseen, or for a body on plans round the
+/// forecast sweeps (`--anticipate`). With a switch foreseen, a 248 mm move
+/// was followed a tick later by the urgent retreat, begun mid-blend: 8.6 mm
+/// (deformation_with_a_switch_ahead_l_shapes). Plans round sweeps of
+/// different lengths alternate between routes tick by tick, and taking them
+/// up to 250 mm, a body at x_end was reshaped by 105-172 mm every 0.1-0.5 s
+/// until its links lagged 23 mm and it retreated into a wall
+/// (wall_starting_beside_the_body_blocked with anticipation: contact).
+/// Waiting for a plan that stayed three replans, or for a second since the
+/// last deformation, kept it clear but sent default bodies back
+/// (stress_tilted_2_417: 81.9 % at x_end, 99.2 % taking its 107 mm move at
+/// once; stress_tilted_2_67: 33.6 %, 60.9 %).
+pub const DEFORM_LIMIT_AT_END_ROUND_SWEEPS: f64 = 0.06;
 /// How near x_end (m) a body refused a deformation goes on along its held
 /// path rather than retreating (`held_path_leads_on`). Of the 15 one-class
 /// scenes of seed 2 short of 95 % at x_end, 13 were refused one within
@@ -114,9 +136,10 @@ const NEAR_END: f64 = 0.15;
 /// A blend with more than this (m) of its move to come is under way: a new
 /// blend takes it over at a steady pace ([`Blend`]).
 const UNDER_WAY: f64 = 0.001;
-/// Weights of the blend at which a deformation's intermediate bodies are
-/// checked against the predicted obstacles.
-const BLEND_CHECKS: [f64; 3] = [0.25, 0.5, 0.75];
+/// The fewest intermediate bodies of a deformation's blend checked against
+/// the predicted obstacles; a larger move at x_end, taken with the retreat
+/// clear, is checked every jump limit of it ([`Blend::checks`]).
+const BLEND_CHECKS: usize = 3;
 /// The margin raise (m) per retry when the body cannot follow the plan.
 const FOLLOW_RAISE: f64 = 0.02;
 /// Per replan, a remembered extra margin shrinks by this much (m).
@@ -509,6 +532,18 @@ impl Blend {
         BLEND * (jump / jump_limit).max(1.0)
     }
 
+    /// The shares of a blend's time (0..1) at which a deformation's
+    /// intermediate bodies are checked: at least [`BLEND_CHECKS`], and
+    /// close enough that the smoothstep, 1.5 times its mean pace at its
+    /// fastest, moves the body no more than `spacing` from one to the
+    /// next (three checks of a 120 mm move leave up to 45 mm unchecked
+    /// between; an infinite spacing asks for the fewest).
+    fn checks(jump: f64, spacing: f64) -> impl Iterator<Item = f64> {
+        let pieces = (1.5 * jump / spacing).ceil().clamp(0.0, 1e3) as usize;
+        let pieces = pieces.max(BLEND_CHECKS + 1);
+        (1..pieces).map(move |k| k as f64 / pieces as f64)
+    }
+
     /// The weight of the target a share `x` (0..1) of the way: a
     /// smoothstep, no velocity jump at either end.
     fn weight(x: f64) -> f64 {
@@ -841,10 +876,12 @@ impl Controller {
             }
             self.last_plan.clone_from(&path);
             jump = max_displacement(&candidate.realized, &self.targets.realized);
+            let retreat_checked = self.retreat_is_checked(&outlook, jump);
             rejection = match self.config.adoption {
                 Adoption::Checked => {
                     let around = (problem.obstacles.as_slice(), plan.margin);
-                    self.verdict(&path, s_tip, (jump, clear, followable), &outlook, around)
+                    let placed = (jump, clear, followable);
+                    self.verdict(&path, s_tip, placed, retreat_checked, around)
                 }
                 Adoption::Always => None,
             };
@@ -853,8 +890,7 @@ impl Controller {
                 // the run, or followed on by `plans_stay_the_way_out`), the
                 // retreat was not checked: a danger met later was
                 // foreseeable by retreating instead.
-                let retreat_checked =
-                    !outlook.replanning_keeps_clear && !std::mem::take(&mut self.followed_plans);
+                let retreat_checked = retreat_checked && !std::mem::take(&mut self.followed_plans);
                 self.adopt(&plan, path, s_tip, jump, retreat_checked);
             } else if rejection == Some(Rejection::Foreseen) {
                 // Foreseen comes after the jump check: the plan is within the
@@ -1051,7 +1087,7 @@ impl Controller {
         path: &ArcLengthPath,
         s_tip: f64,
         (jump, clear, followable): (f64, f64, bool),
-        outlook: &Outlook,
+        retreat_checked: bool,
         (obstacles, margin): (&[Obstacle], f64),
     ) -> Option<Rejection> {
         let need = self.adoption_floor();
@@ -1075,9 +1111,7 @@ impl Controller {
             // The plan ahead switches sides through the body: get out of the way first.
             return Some(Rejection::Foreseen);
         }
-        if !outlook.replanning_keeps_clear
-            && !self.way_out_stays_open(path, s_tip, self.config.deploy_speed)
-        {
+        if retreat_checked && !self.way_out_stays_open(path, s_tip, self.config.deploy_speed) {
             if self.plans_stay_the_way_out(jump, clear) {
                 self.followed_plans = true;
                 return None;
@@ -1093,13 +1127,37 @@ impl Controller {
         None
     }
 
+    /// Whether a plan is taken only with its own way out open (a retreat
+    /// after a period of deploying on it): always, but where the plans
+    /// ahead reach the end of the run and keep the body clear
+    /// (`replanning_keeps_clear`), and even there for a deformation that a
+    /// body at x_end would take with its retreat along the held path
+    /// keeping the floor of every command: a way out it has it must not
+    /// trade for one nothing checks. Taken unchecked 5.5 s before the end,
+    /// a 161 mm deformation at x_end left a retreat forecast 7.5 mm clear,
+    /// the next plans could not be followed, and the body retreated to
+    /// 12.4 mm (stress_l_shapes_2417_163). A deformation taken as the last
+    /// way out (the held path's retreat failing) is not held to it: asked
+    /// of every deformation there, the refusal sent a deploying body on
+    /// the plans alone back to 15.4 mm, 21.4 mm without
+    /// (stress_random_polygons_2_144).
+    fn retreat_is_checked(&self, outlook: &Outlook, jump: f64) -> bool {
+        if !outlook.replanning_keeps_clear {
+            return true;
+        }
+        let floor = self.config.safety_distance + self.buffer();
+        jump > self.config.jump_limit
+            && self.at_end()
+            && self.foresee(&self.path, self.s_tip, (0.0, 0.0), floor).0 >= floor
+    }
+
     /// A plan that moves the body more than the jump limit, up to
     /// [`DEFORM_LIMIT`], with every obstacle near it staying on its side, is
     /// a deformation rather than a switch: the body can blend onto it. It is
     /// taken only when retreating along the held path no longer keeps the
     /// safety distance in the forecast (moving with the path is then the way
     /// out left), and only when the body keeps the safety distance (plus the
-    /// buffer) all through the blend: the bodies part-way ([`BLEND_CHECKS`]),
+    /// buffer) all through the blend: the bodies part-way ([`Blend::checks`]),
     /// as the blend interpolates the joint targets, against the obstacles
     /// predicted for then. Taken whenever the blend was clear (up to 90 mm),
     /// deformations reshaped bodies onto bends where a later retreat made
@@ -1113,17 +1171,17 @@ impl Controller {
         jump: f64,
         obstacles: &[Obstacle],
     ) -> bool {
-        if !self.jump_keeps_sides
-            || self.s_tip <= 0.0
-            || self.commanded.is_empty()
-            || jump > self.deform_limit()
-        {
+        if !self.jump_keeps_sides || self.s_tip <= 0.0 || self.commanded.is_empty() {
+            return false;
+        }
+        let (limit, spacing) = self.deform_limit();
+        if jump > limit {
             return false;
         }
         let to = commands(&self.mapping.targets(path, s_tip));
         let total = Blend::duration(jump, self.config.jump_limit);
         let floor = self.config.safety_distance + self.buffer();
-        BLEND_CHECKS.iter().all(|&x| {
+        Blend::checks(jump, spacing).all(|x| {
             let q = Blend::mix(&self.commanded, &to, x);
             let body = self.mapping.realize(q[0], &q[1..]);
             let tau = x * total;
@@ -1162,25 +1220,35 @@ impl Controller {
     }
 
     /// The largest deformation the retreat along the held path leaves to
-    /// take, by its forecast: while it keeps the floor of every other
-    /// command (the safety distance plus the buffer), [`DEFORM_LIMIT_AT_END`]
-    /// for a body at x_end and none for one deploying; [`DEFORM_LIMIT`] once
-    /// it breaks the bare safety distance, and [`DEFORM_LIMIT_IN_BUFFER`]
-    /// in between. With nothing in between, a retreat forecast between
-    /// 15 mm and the 20.6 mm floor counted as clear, a 69 mm deformation was
-    /// refused, and no command was left that kept the floor
-    /// (orbiting_octagon_near_the_end: 14.9 mm at t = 57.65 s).
-    fn deform_limit(&self) -> f64 {
+    /// take, by its forecast, and how far apart its blend's checked bodies
+    /// may be: while it keeps the floor of every other command (the safety
+    /// distance plus the buffer), [`DEFORM_LIMIT_AT_END`] for a body at
+    /// x_end ([`DEFORM_LIMIT_AT_END_ROUND_SWEEPS`] with a side switch
+    /// foreseen or with anticipation) and none for one deploying, checked
+    /// every jump limit of the move; [`DEFORM_LIMIT`] once it breaks the
+    /// bare safety distance, and [`DEFORM_LIMIT_IN_BUFFER`] in between,
+    /// checked at the fewest bodies. With nothing in between, a retreat
+    /// forecast between 15 mm and the 20.6 mm floor counted as clear, a
+    /// 69 mm deformation was refused, and no command was left that kept the
+    /// floor (orbiting_octagon_near_the_end: 14.9 mm at t = 57.65 s). As
+    /// the last way out a move is measured against a retreat that fails:
+    /// checked every 30 mm, a 238 mm one was refused for a body part-way
+    /// below the floor, and the retreat came to 1.3 mm
+    /// (plans_alone_before_a_large_move_rotating; 17.6 mm taking it).
+    fn deform_limit(&self) -> (f64, f64) {
         let safety = self.config.safety_distance;
         let retreat = self.foresee(&self.path, self.s_tip, (0.0, 0.0), safety).0;
+        let voluntary = self.config.jump_limit;
         if retreat < safety {
-            DEFORM_LIMIT
+            (DEFORM_LIMIT, f64::INFINITY)
         } else if retreat < safety + self.buffer() {
-            DEFORM_LIMIT_IN_BUFFER
+            (DEFORM_LIMIT_IN_BUFFER, f64::INFINITY)
+        } else if self.at_end() && self.config.anticipation == 0.0 && self.ahead.is_none() {
+            (DEFORM_LIMIT_AT_END, voluntary)
         } else if self.at_end() {
-            DEFORM_LIMIT_AT_END
+            (DEFORM_LIMIT_AT_END_ROUND_SWEEPS, voluntary)
         } else {
-            0.0
+            (0.0, voluntary)
         }
     }
 
