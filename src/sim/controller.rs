@@ -1238,17 +1238,19 @@ impl Controller {
     fn deform_limit(&self) -> (f64, f64) {
         let safety = self.config.safety_distance;
         let retreat = self.foresee(&self.path, self.s_tip, (0.0, 0.0), safety).0;
-        let voluntary = self.config.jump_limit;
+        // The spacing of the blend's checks: every jump limit of a move
+        // taken for the task, the fewest bodies for a last way out.
+        let (fine, fewest) = (self.config.jump_limit, f64::INFINITY);
         if retreat < safety {
-            (DEFORM_LIMIT, f64::INFINITY)
+            (DEFORM_LIMIT, fewest)
         } else if retreat < safety + self.buffer() {
-            (DEFORM_LIMIT_IN_BUFFER, f64::INFINITY)
+            (DEFORM_LIMIT_IN_BUFFER, fewest)
         } else if self.at_end() && self.config.anticipation == 0.0 && self.ahead.is_none() {
-            (DEFORM_LIMIT_AT_END, voluntary)
+            (DEFORM_LIMIT_AT_END, fine)
         } else if self.at_end() {
-            (DEFORM_LIMIT_AT_END_ROUND_SWEEPS, voluntary)
+            (DEFORM_LIMIT_AT_END_ROUND_SWEEPS, fine)
         } else {
-            (0.0, voluntary)
+            (0.0, fine)
         }
     }
 
