@@ -459,6 +459,20 @@ fn same_side_move_at_x_end_tilted_blends_at_x_end() {
     assert_tip_at_end_at_least(&s, 0.95);
 }
 
+/// Regression from `gtvp stress --seed 777` (stress_stars_777_302): a star
+/// ahead of the deploying tip, nearest the tip itself. Its side of the held
+/// path was taken from the deployed part's last segment, a switch the plans
+/// never made was foreseen, and the body went back 82 times without ever
+/// reaching x_end. With the sides of the whole paths it deploys once.
+#[test]
+fn obstacle_ahead_of_the_tip_stars_deploys_once() {
+    let s = run_scene("obstacle_ahead_of_the_tip_stars");
+    assert_kept_the_distance(&s);
+    assert_eq!(s.side_switches, 0);
+    assert_eq!(s.retreats, 0, "{:?}", s.intervals);
+    assert_tip_at_end_at_least(&s, 0.95);
+}
+
 /// Regressions from `gtvp stress` (seeds 2417, 9001 and 31337) found with a
 /// build, not kept, that let a body at x_end take same-side moves up to
 /// 250 mm while its retreat kept the floor: a 161 mm move taken on the plans
