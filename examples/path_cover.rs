@@ -9,7 +9,7 @@
 //! x_end keeps the safety distance). From `from` (when the run's tip first
 //! reached x_end) a dynamic programme over the instants finds the sequence
 //! of valid candidates that costs least, where staying on a candidate costs
-//! nothing, moving to one within `DEFORM_LIMIT_RETREAT_CLEAR` of it everywhere costs
+//! nothing, moving to one within `DEFORM_LIMIT_AT_END` of it everywhere costs
 //! nothing (the controller blends such a move at x_end), and any other move
 //! costs retracting to where the two part by more than the controller's
 //! jump limit and deploying along the new one, at the controller's retreat
@@ -28,7 +28,7 @@ use gtvp::planner::validity::check_path;
 use gtvp::planner::{PathPlanner, PlanningProblem};
 use gtvp::robot::ArcLengthPath;
 use gtvp::scene::Setup;
-use gtvp::sim::controller::{DEFORM_LIMIT_RETREAT_CLEAR, JUMP_LIMIT};
+use gtvp::sim::controller::{DEFORM_LIMIT_AT_END, JUMP_LIMIT};
 
 /// The controller's replan period and the grid of instants judged (s).
 const PERIOD: f64 = 0.1;
@@ -198,7 +198,7 @@ fn change_cost(a: &Candidate, b: &Candidate, retreat: f64, deploy: f64) -> f64 {
     };
     let (gaps_a, gaps_b) = (gaps(a, b), gaps(b, a));
     let widest = gaps_a.iter().chain(&gaps_b).copied().fold(0.0, f64::max);
-    if widest <= DEFORM_LIMIT_RETREAT_CLEAR {
+    if widest <= DEFORM_LIMIT_AT_END {
         return 0.0;
     }
     let part = |gaps: &[f64], c: &Candidate| {

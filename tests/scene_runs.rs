@@ -463,19 +463,17 @@ fn same_side_move_at_x_end_tilted_blends_at_x_end() {
     assert_tip_at_end_at_least(&s, 0.95);
 }
 
-/// Regression from `gtvp stress --seed 8080` (stress_random_polygons_8080_4):
-/// the plans keep their sides all run but reshape by 40-230 mm at the body
-/// as two polygons swing past. Refused as jumps while deploying, the moves
-/// sent the body back 19 times and the tip never reached x_end. A body that
-/// is not retreating takes same-side moves up to 120 mm while its retreat
-/// keeps the floor of every command.
+/// Regression from `gtvp stress --seed 9001` (stress_polygons_9001_311),
+/// found with a build (not kept) in which bodies short of x_end took
+/// same-side moves up to 120 mm while their retreat was clear: reshaped six
+/// times on its way, the body came to the last seconds of the run on the
+/// plans ahead alone, a 236 mm switch followed, and it retreated through a
+/// pentagon (3.2 mm at t = 58.5 s). Main keeps 21.9 mm.
 #[test]
-fn same_side_moves_while_deploying_random_polygons_reach_x_end() {
-    let s = run_scene("same_side_moves_while_deploying_random_polygons");
+fn moves_while_deploying_polygons_keep_the_distance() {
+    let s = run_scene("moves_while_deploying_polygons");
     assert_kept_the_distance(&s);
-    assert_eq!(s.side_switches, 0);
-    assert!(s.deformations >= 1, "{} deformations", s.deformations);
-    assert_tip_at_end_at_least(&s, 0.95);
+    assert!(s.min_clearance.value >= 0.020, "{:?}", s.min_clearance);
 }
 
 /// Regression from `gtvp stress --seed 777` (stress_stars_777_302): a star
@@ -521,16 +519,13 @@ fn large_deformations_at_x_end_keep_the_distance() {
 /// Regression from `gtvp stress --seed 2` (stress_random_polygons_2_454):
 /// refused a 115-125 mm move on the same side near x_end, the body retreated
 /// and took three times as long to get back (24.7 % of the time at x_end).
-/// Within 150 mm of x_end it goes on along the held path and holds there
-/// (54.1 %). Since deploying bodies take same-side moves too, it first gets
-/// to x_end 1.6 s earlier, but retreats at 53.5 s where the build before
-/// held: 21.2 s of its 49.3 s at x_end (43.0 %), against 25.6 s of 47.7 s.
+/// Within 150 mm of x_end it goes on along the held path and holds there.
 #[test]
 fn deformation_refused_near_x_end_random_polygons_goes_on_to_x_end() {
     let s = run_scene("deformation_refused_near_x_end_random_polygons");
     assert_kept_the_distance(&s);
     assert_eq!(s.side_switches, 0);
-    assert_tip_at_end_at_least(&s, 0.4);
+    assert_tip_at_end_at_least(&s, 0.5);
 }
 
 /// Regression from `gtvp stress --seed 31337` (stress_crossing_31337_26),

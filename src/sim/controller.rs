@@ -11,12 +11,11 @@
 //! blend keeps the distance on the predicted obstacles: as the last way out
 //! when the retreat would not keep it (up to `DEFORM_LIMIT`;
 //! `DEFORM_LIMIT_IN_BUFFER` while the retreat still keeps the bare safety
-//! distance), and, for a body that is not retreating, up to
-//! `DEFORM_LIMIT_RETREAT_CLEAR` (120 mm) while the retreat keeps the floor of
-//! every command and no side switch is foreseen (at x_end 60 mm with one
-//! foreseen, and on plans round the forecast sweeps, none short of it; a
-//! change in the plan's passing points or route moves the body that much
-//! on the same side).
+//! distance), and, for a body at x_end, up to `DEFORM_LIMIT_AT_END` (120 mm)
+//! while the retreat keeps the floor of every command and no side switch
+//! is foreseen (60 mm with one foreseen, and on plans round the forecast
+//! sweeps; a change in the plan's passing points or route moves the body
+//! that much on the same side).
 //! Otherwise the
 //! body keeps its held path: it holds still while the held body stays at
 //! least `safety_distance + hold_buffer` clear of every obstacle, and else
@@ -97,9 +96,9 @@ const DEFORM_LIMIT: f64 = 0.25;
 /// (stress_tilted_31337_7: a 156 mm deformation for a retreat forecast
 /// inside the buffer came to 12.6 mm; retreating kept 21.5 mm).
 const DEFORM_LIMIT_IN_BUFFER: f64 = 0.09;
-/// Largest deformation (m) a body that is not retreating takes while the
-/// retreat along the held path keeps the floor of every command and no side
-/// switch is foreseen. A plan whose passing points change (a vertex leaves the hull,
+/// Largest deformation (m) a body at x_end takes while the retreat along the
+/// held path keeps the floor of every command and no side switch is
+/// foreseen. A plan whose passing points change (a vertex leaves the hull,
 /// a leg is split once more, a group of obstacles parts) moves the body on
 /// the same side, by a few centimetres or by a shorter route; refused as a
 /// jump, it sent a body at x_end back once holding for it ran out, and
@@ -110,23 +109,12 @@ const DEFORM_LIMIT_IN_BUFFER: f64 = 0.09;
 /// route 363 mm shorter, 64.7 % at x_end with 120 mm, 96.3 % with 250 mm)
 /// brought three scenes of 2000 below the safety distance; their scenes
 /// are regression tests (large_deformations_at_x_end_keep_the_distance).
-/// Deploying bodies take them as well: refused, each sent a deploying body
-/// back all the way (same_side_moves_while_deploying_random_polygons: 19
-/// retreats, the tip never at x_end; 97.9 % taking them). Before their
-/// blends were checked every 30 mm of the move and their own retreat to the
-/// end of the run (`retreat_is_checked`), that had brought three scenes of
-/// 2500 below the safety distance (10.7 to 13.6 mm). A retreating body does
-/// not take them: blended onto a 98 mm move part-way back and sent back
-/// again, a body's links came to 13.2 mm (stress_stars_2_132, 24.8 mm
-/// without). Nor does a body short of x_end while a blend has more than
-/// the jump limit of its move left ([`Controller::reshaping`]): taking 111
-/// and 114 mm moves 0.1 s apart and smaller ones after them, a deploying
-/// body's links lagged 28 mm behind their targets and came to 14.6 mm
-/// (stress_tilted_2_377; 32.9 mm one move at a time).
-pub const DEFORM_LIMIT_RETREAT_CLEAR: f64 = 0.12;
-/// The same for a body at x_end with a side switch foreseen, or on plans
-/// round the forecast sweeps (`--anticipate`); a deploying body takes none
-/// then. With a switch foreseen, a 248 mm move
+/// Deploying bodies do not take them (while their retreat is clear): that
+/// brought three scenes of 2500 below the safety distance (10.7 to 13.6
+/// mm), two of them in the last two seconds of the run.
+pub const DEFORM_LIMIT_AT_END: f64 = 0.12;
+/// The same with a side switch foreseen, or for a body on plans round the
+/// forecast sweeps (`--anticipate`). With a switch foreseen, a 248 mm move
 /// was followed a tick later by the urgent retreat, begun mid-blend: 8.6 mm
 /// (deformation_with_a_switch_ahead_l_shapes). Plans round sweeps of
 /// different lengths alternate between routes tick by tick, and taking them
@@ -1143,8 +1131,8 @@ impl Controller {
     /// after a period of deploying on it): always, but where the plans
     /// ahead reach the end of the run and keep the body clear
     /// (`replanning_keeps_clear`), and even there for a deformation that a
-    /// body would take with its retreat along the held path keeping the
-    /// floor of every command: a way out it has it must not
+    /// body at x_end would take with its retreat along the held path
+    /// keeping the floor of every command: a way out it has it must not
     /// trade for one nothing checks. Taken unchecked 5.5 s before the end,
     /// a 161 mm deformation at x_end left a retreat forecast 7.5 mm clear,
     /// the next plans could not be followed, and the body retreated to
@@ -1159,6 +1147,7 @@ impl Controller {
         }
         let floor = self.config.safety_distance + self.buffer();
         jump > self.config.jump_limit
+            && self.at_end()
             && self.foresee(&self.path, self.s_tip, (0.0, 0.0), floor).0 >= floor
     }
 
@@ -1173,8 +1162,8 @@ impl Controller {
     /// predicted for then. Taken whenever the blend was clear (up to 90 mm),
     /// deformations reshaped bodies onto bends where a later retreat made
     /// the links whip (7.6 and 5.2 mm in stress_tilted_2_127 and _187); with
-    /// the retreat clear, only moves up to [`DEFORM_LIMIT_RETREAT_CLEAR`] are
-    /// taken, by a body that is not retreating.
+    /// the retreat clear, only moves up to [`DEFORM_LIMIT_AT_END`] are taken,
+    /// by a body at x_end.
     fn deforming_is_the_way_out(
         &self,
         path: &ArcLengthPath,
@@ -1233,10 +1222,10 @@ impl Controller {
     /// The largest deformation the retreat along the held path leaves to
     /// take, by its forecast, and how far apart its blend's checked bodies
     /// may be: while it keeps the floor of every other command (the safety
-    /// distance plus the buffer), [`DEFORM_LIMIT_RETREAT_CLEAR`] for a body
-    /// that is not retreating (with a side switch foreseen or with
-    /// anticipation, [`DEFORM_LIMIT_AT_END_ROUND_SWEEPS`] at x_end and none
-    /// short of it), checked every jump limit of the move; [`DEFORM_LIMIT`] once it breaks the
+    /// distance plus the buffer), [`DEFORM_LIMIT_AT_END`] for a body at
+    /// x_end ([`DEFORM_LIMIT_AT_END_ROUND_SWEEPS`] with a side switch
+    /// foreseen or with anticipation) and none for one deploying, checked
+    /// every jump limit of the move; [`DEFORM_LIMIT`] once it breaks the
     /// bare safety distance, and [`DEFORM_LIMIT_IN_BUFFER`] in between,
     /// checked at the fewest bodies. With nothing in between, a retreat
     /// forecast between 15 mm and the 20.6 mm floor counted as clear, a
@@ -1256,23 +1245,13 @@ impl Controller {
             (DEFORM_LIMIT, fewest)
         } else if retreat < safety + self.buffer() {
             (DEFORM_LIMIT_IN_BUFFER, fewest)
-        } else if self.mode == Mode::Retreating || (!self.at_end() && self.reshaping()) {
-            (0.0, fine)
-        } else if self.config.anticipation == 0.0 && self.ahead.is_none() {
-            (DEFORM_LIMIT_RETREAT_CLEAR, fine)
+        } else if self.at_end() && self.config.anticipation == 0.0 && self.ahead.is_none() {
+            (DEFORM_LIMIT_AT_END, fine)
         } else if self.at_end() {
             (DEFORM_LIMIT_AT_END_ROUND_SWEEPS, fine)
         } else {
             (0.0, fine)
         }
-    }
-
-    /// A blend with more than the jump limit of its move left is under way:
-    /// the body is still being reshaped by a deformation.
-    fn reshaping(&self) -> bool {
-        self.blend
-            .as_ref()
-            .is_some_and(|b| b.move_left() > self.config.jump_limit)
     }
 
     /// Take the plan: the body moves onto it over [`BLEND`] and deploys.
