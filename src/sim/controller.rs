@@ -1695,8 +1695,8 @@ impl Controller {
 
     /// How far back the tip must be for the body to move from the `held`
     /// path onto `future` without a jump: behind every obstacle near the
-    /// deployed body that `future` passes on the other side than `held`
-    /// (sides of the whole paths, [`beside`]; infinite when there is none).
+    /// deployed body that `future` passes on the other side (infinite when
+    /// there is none).
     fn tip_at_most(
         &self,
         held: &ArcLengthPath,
@@ -1707,20 +1707,14 @@ impl Controller {
         let mut tip_at_most = f64::INFINITY;
         for o in obstacles {
             let (c, r) = o.shape.bounding_circle();
-            let Some(deployed) = side_of(held, c, self.s_tip) else {
+            let Some(now) = side_of(held, c, self.s_tip) else {
                 continue;
             };
             // Only obstacles the deployed body passes near.
-            if deployed.distance - r > self.link_lengths_max + 2.0 * margin {
+            if now.distance - r > self.link_lengths_max + 2.0 * margin {
                 continue;
             }
-            // The sides are those of the whole paths: an obstacle ahead of
-            // the tip is nearest the tip, off the deployed part's end, where
-            // the sign of the last segment says nothing.
-            let (Some(now), Some(then)) = (beside(held, c), beside(future, c)) else {
-                continue;
-            };
-            let switched = then.sign != now.sign;
+            let switched = side_of(future, c, f64::INFINITY).is_some_and(|f| f.sign != now.sign);
             if switched {
                 let back = (now.arc - r - margin - self.link_lengths_max).max(0.0);
                 tip_at_most = tip_at_most.min(back);
@@ -1996,11 +1990,13 @@ fn switches_sides(
     obstacles: &[Obstacle],
     near: f64,
 ) -> bool {
-    let near_beside =
-        |p: &ArcLengthPath, c: Vec2, r: f64| beside(p, c).filter(|s| s.distance - r <= near);
+    let beside = |p: &ArcLengthPath, c: Vec2, r: f64| {
+        side_of(p, c, f64::INFINITY)
+            .filter(|s| s.distance - r <= near && s.arc > 0.0 && s.arc < p.length())
+    };
     obstacles.iter().any(|o| {
         let (c, r) = o.shape.bounding_circle();
-        match (near_beside(previous, c, r), near_beside(path, c, r)) {
+        match (beside(previous, c, r), beside(path, c, r)) {
             (Some(a), Some(b)) => a.sign != b.sign,
             _ => false,
         }
@@ -2015,13 +2011,6 @@ struct SideOf {
     /// Arc length of the nearest path point.
     arc: f64,
     distance: f64,
-}
-
-/// The side of `path` that `c` lies on, where it lies beside the path (its
-/// nearest point is not either end: off an end, the side of the end segment
-/// turns with the slightest change of heading).
-fn beside(path: &ArcLengthPath, c: Vec2) -> Option<SideOf> {
-    side_of(path, c, f64::INFINITY).filter(|s| s.arc > 0.0 && s.arc < path.length())
 }
 
 fn side_of(path: &ArcLengthPath, c: Vec2, reach: f64) -> Option<SideOf> {
