@@ -339,12 +339,31 @@ fn close_plan_near_the_end_tilted_is_taken_over_a_retreat_through_obstacles() {
 /// the test above's rule was in: a retreat forecast inside the buffer made
 /// a 156 mm deformation the way out, and the body came to 12.6 mm during
 /// its blend, where retreating kept 21.5 mm. Inside the buffer only
-/// deformations up to 90 mm are taken.
+/// deformations up to 90 mm are taken (tested on the controller:
+/// `inside_the_buffer_only_a_body_on_the_plans_alone_takes_large_deformations`).
+/// Since the look-ahead takes sides from the whole paths the body no longer
+/// comes to that moment: it went back 20 times for switches foreseen by
+/// mistake and now once, and keeps 33.7 mm (21.5 mm before).
 #[test]
-fn large_deformation_in_the_buffer_tilted_retreats_instead() {
+fn large_deformation_in_the_buffer_tilted_keeps_the_distance() {
     let s = run_scene("large_deformation_in_the_buffer_tilted");
     assert_kept_the_distance(&s);
-    assert_eq!(s.deformations, 0);
+    assert!(s.min_clearance.value >= 0.03, "{:?}", s.min_clearance);
+    assert!(s.retreats <= 2, "{:?}", s.intervals);
+}
+
+/// Regression from `gtvp stress --seed 777` (stress_rotating_777_375), found
+/// once the look-ahead took sides from the whole paths: a body on the plans
+/// ahead alone in the run's last seconds, its retreat forecast inside the
+/// buffer, was refused a 158.6 mm same-side move that placed it 139.8 mm
+/// clear, and retreated onto a swinging L shape: 14.1 mm. Its retreat was
+/// never the way out, so it takes moves up to 250 mm there (26.6 mm).
+#[test]
+fn plans_alone_in_the_buffer_rotating_takes_the_move() {
+    let s = run_scene("plans_alone_in_the_buffer_rotating");
+    assert_kept_the_distance_with_none_unavoidable(&s);
+    assert!(s.min_clearance.value >= 0.02, "{:?}", s.min_clearance);
+    assert!(s.deformations >= 2, "{} deformations", s.deformations);
 }
 
 /// Regression from `gtvp stress --seed 9001` (stress_stars_9001_12): a star
@@ -455,6 +474,20 @@ fn same_side_move_at_x_end_tilted_blends_at_x_end() {
     assert_kept_the_distance(&s);
     assert_eq!(s.side_switches, 0);
     assert!(s.deformations >= 1, "{} deformations", s.deformations);
+    assert_eq!(s.retreats, 0, "{:?}", s.intervals);
+    assert_tip_at_end_at_least(&s, 0.95);
+}
+
+/// Regression from `gtvp stress --seed 777` (stress_stars_777_302): a star
+/// ahead of the deploying tip, nearest the tip itself. Its side of the held
+/// path was taken from the deployed part's last segment, a switch the plans
+/// never made was foreseen, and the body went back 82 times without ever
+/// reaching x_end. With the sides of the whole paths it deploys once.
+#[test]
+fn obstacle_ahead_of_the_tip_stars_deploys_once() {
+    let s = run_scene("obstacle_ahead_of_the_tip_stars");
+    assert_kept_the_distance(&s);
+    assert_eq!(s.side_switches, 0);
     assert_eq!(s.retreats, 0, "{:?}", s.intervals);
     assert_tip_at_end_at_least(&s, 0.95);
 }

@@ -1226,8 +1226,9 @@ impl Controller {
     /// x_end ([`DEFORM_LIMIT_AT_END_ROUND_SWEEPS`] with a side switch
     /// foreseen or with anticipation) and none for one deploying, checked
     /// every jump limit of the move; [`DEFORM_LIMIT`] once it breaks the
-    /// bare safety distance, and [`DEFORM_LIMIT_IN_BUFFER`] in between,
-    /// checked at the fewest bodies. With nothing in between, a retreat
+    /// bare safety distance (the floor, for a body on the plans ahead
+    /// alone), and [`DEFORM_LIMIT_IN_BUFFER`] in between, checked at the
+    /// fewest bodies. With nothing in between, a retreat
     /// forecast between 15 mm and the 20.6 mm floor counted as clear, a
     /// 69 mm deformation was refused, and no command was left that kept the
     /// floor (orbiting_octagon_near_the_end: 14.9 mm at t = 57.65 s). As
@@ -1241,9 +1242,10 @@ impl Controller {
         // The spacing of the blend's checks: every jump limit of a move
         // taken for the task, the fewest bodies for a last way out.
         let (fine, fewest) = (self.config.jump_limit, f64::INFINITY);
-        if retreat < safety {
+        let in_buffer = retreat < safety + self.buffer();
+        if retreat < safety || (in_buffer && self.on_plans_alone) {
             (DEFORM_LIMIT, fewest)
-        } else if retreat < safety + self.buffer() {
+        } else if in_buffer {
             (DEFORM_LIMIT_IN_BUFFER, fewest)
         } else if self.at_end() && self.config.anticipation == 0.0 && self.ahead.is_none() {
             (DEFORM_LIMIT_AT_END, fine)
@@ -1695,8 +1697,8 @@ impl Controller {
 
     /// How far back the tip must be for the body to move from the `held`
     /// path onto `future` without a jump: behind every obstacle near the
-    /// deployed body that `future` passes on the other side (infinite when
-    /// there is none).
+    /// deployed body that `future` passes on the other side than `held`
+    /// (sides of the whole paths, [`beside`]; infinite when there is none).
     fn tip_at_most(
         &self,
         held: &ArcLengthPath,
@@ -1707,14 +1709,20 @@ impl Controller {
         let mut tip_at_most = f64::INFINITY;
         for o in obstacles {
             let (c, r) = o.shape.bounding_circle();
-            let Some(now) = side_of(held, c, self.s_tip) else {
+            let Some(deployed) = side_of(held, c, self.s_tip) else {
                 continue;
             };
             // Only obstacles the deployed body passes near.
-            if now.distance - r > self.link_lengths_max + 2.0 * margin {
+            if deployed.distance - r > self.link_lengths_max + 2.0 * margin {
                 continue;
             }
-            let switched = side_of(future, c, f64::INFINITY).is_some_and(|f| f.sign != now.sign);
+            // The sides are those of the whole paths: an obstacle ahead of
+            // the tip is nearest the tip, off the deployed part's end, where
+            // the sign of the last segment says nothing.
+            let (Some(now), Some(then)) = (beside(held, c), beside(future, c)) else {
+                continue;
+            };
+            let switched = then.sign != now.sign;
             if switched {
                 let back = (now.arc - r - margin - self.link_lengths_max).max(0.0);
                 tip_at_most = tip_at_most.min(back);
@@ -1990,13 +1998,11 @@ fn switches_sides(
     obstacles: &[Obstacle],
     near: f64,
 ) -> bool {
-    let beside = |p: &ArcLengthPath, c: Vec2, r: f64| {
-        side_of(p, c, f64::INFINITY)
-            .filter(|s| s.distance - r <= near && s.arc > 0.0 && s.arc < p.length())
-    };
+    let near_beside =
+        |p: &ArcLengthPath, c: Vec2, r: f64| beside(p, c).filter(|s| s.distance - r <= near);
     obstacles.iter().any(|o| {
         let (c, r) = o.shape.bounding_circle();
-        match (beside(previous, c, r), beside(path, c, r)) {
+        match (near_beside(previous, c, r), near_beside(path, c, r)) {
             (Some(a), Some(b)) => a.sign != b.sign,
             _ => false,
         }
@@ -2011,6 +2017,13 @@ struct SideOf {
     /// Arc length of the nearest path point.
     arc: f64,
     distance: f64,
+}
+
+/// The side of `path` that `c` lies on, where it lies beside the path (its
+/// nearest point is not either end: off an end, the side of the end segment
+/// turns with the slightest change of heading).
+fn beside(path: &ArcLengthPath, c: Vec2) -> Option<SideOf> {
+    side_of(path, c, f64::INFINITY).filter(|s| s.arc > 0.0 && s.arc < path.length())
 }
 
 fn side_of(path: &ArcLengthPath, c: Vec2, reach: f64) -> Option<SideOf> {
@@ -2301,6 +2314,33 @@ mod tests {
         assert_eq!(c.path.points(), fresh.as_slice());
         assert!(c.foresee(&c.path, c.s_tip, (0.0, 0.0), f64::NEG_INFINITY).0 >= 0.015);
         assert!(body_clearance(&[node, node], [&disc.shape], 0.0) < 0.1);
+    }
+
+    #[test]
+    fn inside_the_buffer_only_a_body_on_the_plans_alone_takes_large_deformations() {
+        let (_, mut c) = deployed_for(3.0);
+        let t = 3.0;
+        let safety = c.config.safety_distance;
+        let node = c.targets.realized.len() - 3;
+        // A still disc beside the body, as near as puts the retreat's
+        // forecast inside the buffer over the safety distance.
+        let in_buffer = (0..40).map(|k| safety + 0.0005 * k as f64).find(|&gap| {
+            let disc = disc_near(&c, node, gap, 0.05);
+            c.forecast.observe(t, &[]);
+            c.forecast.observe(t, std::slice::from_ref(&disc));
+            let retreat = c.foresee(&c.path, c.s_tip, (0.0, 0.0), f64::NEG_INFINITY).0;
+            retreat >= safety && retreat < safety + c.buffer()
+        });
+        assert!(
+            in_buffer.is_some(),
+            "no gap puts the retreat inside the buffer"
+        );
+        c.on_plans_alone = false;
+        assert_eq!(c.deform_limit().0, DEFORM_LIMIT_IN_BUFFER);
+        // Its retreat was never the way out: the moves it may take are those
+        // of a body whose retreat breaks the safety distance.
+        c.on_plans_alone = true;
+        assert_eq!(c.deform_limit().0, DEFORM_LIMIT);
     }
 
     #[test]
