@@ -366,6 +366,18 @@ fn plans_alone_in_the_buffer_rotating_takes_the_move() {
     assert!(s.deformations >= 2, "{} deformations", s.deformations);
 }
 
+/// Regression from `gtvp stress --seed 5151` (stress_mixed_5151_69), found
+/// once the look-ahead took sides from the whole paths: on the plans ahead
+/// alone near the end, the tip link lay across a 79° bend round a corner,
+/// and one period of deploying swept its chord over the corner (41.7 mm at
+/// the replan, 15.4 mm 0.08 s later). That period is now checked (30.6 mm).
+#[test]
+fn deploying_round_a_corner_on_the_plans_alone_mixed_keeps_room() {
+    let s = run_scene("deploying_round_a_corner_on_the_plans_alone_mixed");
+    assert_kept_the_distance_with_none_unavoidable(&s);
+    assert!(s.min_clearance.value >= 0.025, "{:?}", s.min_clearance);
+}
+
 /// Regression from `gtvp stress --seed 9001` (stress_stars_9001_12): a star
 /// closes on a body part-way, which turned back every 0.1 s between a plan
 /// and a retreat. Each reversal whipped the links further off their targets

@@ -1111,8 +1111,21 @@ impl Controller {
             // The plan ahead switches sides through the body: get out of the way first.
             return Some(Rejection::Foreseen);
         }
+        // Taken without its own retreat checked (on the plans ahead alone),
+        // a plan still needs the period of deploying on it to keep the floor:
+        // the plans ahead place the body 0.5-8 s ahead, not over the next
+        // period, and a tip link across a bend round a corner swept its
+        // chord over the corner as the tip advanced 17 mm (41.7 mm at the
+        // replan, 15.4 mm 0.08 s later:
+        // deploying_round_a_corner_on_the_plans_alone_mixed).
+        if !retreat_checked && !self.deploying_keeps_the_floor(path, s_tip) {
+            return Some(Rejection::Foreseen);
+        }
         if retreat_checked && !self.way_out_stays_open(path, s_tip, self.config.deploy_speed) {
             if self.plans_stay_the_way_out(jump, clear) {
+                if !self.deploying_keeps_the_floor(path, s_tip) {
+                    return Some(Rejection::Foreseen);
+                }
                 self.followed_plans = true;
                 return None;
             }
@@ -1583,6 +1596,17 @@ impl Controller {
         self.way_out_keeps(path, s0, speed, self.buffer())
     }
 
+    /// Deploying along `path` from `s0` for one replan period keeps the
+    /// floor of every command in the forecast (the period alone, for a plan
+    /// taken on the plans ahead without its retreat checked).
+    fn deploying_keeps_the_floor(&self, path: &ArcLengthPath, s0: f64) -> bool {
+        let floor = self.config.safety_distance + self.buffer();
+        let motion = (self.config.deploy_speed, self.config.replan_period);
+        self.foresee_until(path, s0, motion, floor, self.config.replan_period)
+            .0
+            >= floor
+    }
+
     /// The same with `room` (m) over the safety distance instead of the buffer.
     fn way_out_keeps(&self, path: &ArcLengthPath, s0: f64, speed: f64, room: f64) -> bool {
         let floor = self.config.safety_distance + room;
@@ -1792,15 +1816,27 @@ impl Controller {
         &self,
         path: &ArcLengthPath,
         s0: f64,
+        motion: (f64, f64),
+        floor: f64,
+    ) -> (f64, Option<usize>) {
+        self.foresee_until(path, s0, motion, floor, f64::INFINITY)
+    }
+
+    /// [`Self::foresee`] over the first `until` seconds only.
+    fn foresee_until(
+        &self,
+        path: &ArcLengthPath,
+        s0: f64,
         (speed, first): (f64, f64),
         floor: f64,
+        until: f64,
     ) -> (f64, Option<usize>) {
         let retreat = self.config.retreat_speed;
         let s_first = (s0 + speed * first).clamp(0.0, path.length());
         // The body retracts at most its own length (work stays bounded on any
         // path); where the joints' speed limits slow it, up to twice as long.
         let nominal = first + s_first.min(self.body_length) / retreat + HORIZON_EXTRA;
-        let horizon = (2.0 * nominal).min(MAX_HORIZON);
+        let horizon = (2.0 * nominal).min(MAX_HORIZON).min(until);
         let reach = s0.max(s_first);
         let relevant = self.relevant_obstacles(path, reach, horizon, floor);
         if relevant.is_empty() {
