@@ -1111,24 +1111,14 @@ impl Controller {
             // The plan ahead switches sides through the body: get out of the way first.
             return Some(Rejection::Foreseen);
         }
-        // Taken without its own retreat checked (on the plans ahead alone),
-        // a plan still needs the period of deploying on it to keep the floor:
-        // the plans ahead place the body 0.5-8 s ahead, not over the next
-        // period, and a tip link across a bend round a corner swept its
-        // chord over the corner as the tip advanced 17 mm (41.7 mm at the
-        // replan, 15.4 mm 0.08 s later:
-        // deploying_round_a_corner_on_the_plans_alone_mixed).
-        if !retreat_checked && !self.deploying_keeps_the_floor(path, s_tip) {
-            return Some(Rejection::Foreseen);
+        if retreat_checked && self.way_out_stays_open(path, s_tip, self.config.deploy_speed) {
+            return None;
         }
-        if retreat_checked && !self.way_out_stays_open(path, s_tip, self.config.deploy_speed) {
-            if self.plans_stay_the_way_out(jump, clear) {
-                if !self.deploying_keeps_the_floor(path, s_tip) {
-                    return Some(Rejection::Foreseen);
-                }
-                self.followed_plans = true;
-                return None;
-            }
+        // Otherwise the plan is taken on the plans ahead alone: without its
+        // own retreat checked, or with that retreat failing, followed on by
+        // a body the plans brought here.
+        let followed_on = retreat_checked;
+        if followed_on && !self.plans_stay_the_way_out(jump, clear) {
             // Neither replanning as now nor retreating after a period of
             // deploying on it keeps the distance in the forecast.
             if let Some(a) = &mut self.ahead {
@@ -1136,6 +1126,18 @@ impl Controller {
                 self.committed = true;
             }
             return Some(Rejection::Foreseen);
+        }
+        // On the plans ahead alone, a plan still needs the period of
+        // deploying on it to keep the floor: the plans ahead place the body
+        // 0.5-8 s ahead, not over the next period, and a tip link across a
+        // bend round a corner swept its chord over the corner as the tip
+        // advanced 17 mm (41.7 mm at the replan, 15.4 mm 0.08 s later:
+        // deploying_round_a_corner_on_the_plans_alone_mixed).
+        if !self.deploying_keeps_the_floor(path, s_tip) {
+            return Some(Rejection::Foreseen);
+        }
+        if followed_on {
+            self.followed_plans = true;
         }
         None
     }
