@@ -378,6 +378,20 @@ fn deploying_round_a_corner_on_the_plans_alone_mixed_keeps_room() {
     assert!(s.min_clearance.value >= 0.025, "{:?}", s.min_clearance);
 }
 
+/// Regression from `gtvp stress --seed 4096` (stress_tilted_4096_187), a
+/// seed first run on 2026-12-25: near the end of the run, a body at x_end
+/// rested on the plans ahead alone while those for the last 1.4 s took a
+/// route 296 mm from its own, a move no blend the controller takes (250 mm
+/// at most). The plan that came was refused as a jump and the retreat begun
+/// then came to 0.0 mm (contacts). Such a plan ahead leaves the plans no
+/// way out, and the body retreats a second earlier (20.4 mm).
+#[test]
+fn route_change_ahead_near_the_end_tilted_retreats_in_time() {
+    let s = run_scene("route_change_ahead_near_the_end_tilted");
+    assert_kept_the_distance_with_none_unavoidable(&s);
+    assert!(s.min_clearance.value >= 0.018, "{:?}", s.min_clearance);
+}
+
 /// Regression from `gtvp stress --seed 9001` (stress_stars_9001_12): a star
 /// closes on a body part-way, which turned back every 0.1 s between a plan
 /// and a retreat. Each reversal whipped the links further off their targets

@@ -34,7 +34,8 @@
 //! fails it is not taken: the body holds, or retreats while the retreat is
 //! still safe, instead of waiting until the side flips with an obstacle
 //! already on its way back. Near the end of the run, plans ahead that reach
-//! the end and keep the body clear are a way out too (nothing needs a
+//! the end and keep the body clear (none of them a change of route beyond
+//! the largest blend taken) are a way out too (nothing needs a
 //! retreat after the run), except for a body that is retreating: it
 //! deploys again only with a retreat checked. A body brought there by them alone keeps
 //! following fresh plans that place it with room while no retreat is
@@ -610,7 +611,8 @@ struct Outlook {
     /// Every plan ahead up to the horizon is certified and passes the
     /// obstacles near the body on the held path's sides, and the body placed
     /// on it keeps the safety distance (plus [`PREDICT_BUFFER`]) from the
-    /// predicted obstacles: replanning as now is a way out, and deploying
+    /// predicted obstacles, each moving it no more than [`DEFORM_LIMIT`]
+    /// from the one before: replanning as now is a way out, and deploying
     /// need not keep a full retreat open.
     replanning_keeps_clear: bool,
 }
@@ -1673,6 +1675,8 @@ impl Controller {
         let floor = self.config.safety_distance + self.buffer();
         let mut fork = self.planner.fork();
         let held = &self.path;
+        // The body on the last plan ahead (the body as it is, first) and its tip.
+        let mut previous = (self.targets.realized.clone(), self.s_tip);
         for tau in instants {
             let obstacles: Vec<Obstacle> = problem
                 .obstacles
@@ -1715,10 +1719,36 @@ impl Controller {
                     shapes(&predicted.obstacles),
                     self.link_radius,
                 );
-                outlook.replanning_keeps_clear = clear >= floor && body.clamped == 0;
+                let moved = self.move_onto(&previous, &future, (s, &body.realized));
+                outlook.replanning_keeps_clear =
+                    clear >= floor && body.clamped == 0 && moved <= DEFORM_LIMIT;
+                previous = (body.realized, s);
             }
         }
         outlook
+    }
+
+    /// How far the key nodes move from the body on the last plan ahead
+    /// (`nodes`, the tip at `s_last`) onto `future`, the tip where it was
+    /// (at x_end, at the end of each): a change of route that no blend the
+    /// controller takes follows ([`DEFORM_LIMIT`] at most) leaves the plans
+    /// ahead no way out. Counted on, the plans ahead kept a body at x_end
+    /// near the end of the run while those for 58.6 s on took a route 296
+    /// mm from its own; the plan that came then was refused as a jump, and
+    /// the retreat begun 1.4 s before the end came to 0.0 mm at t = 59.97 s
+    /// (route_change_ahead_near_the_end_tilted: 20.4 mm, the retreat begun
+    /// at 57.6 s).
+    fn move_onto(
+        &self,
+        (nodes, s_last): &(Vec<Vec2>, f64),
+        future: &ArcLengthPath,
+        (s, body): (f64, &[Vec2]),
+    ) -> f64 {
+        if self.at_end() || s == *s_last {
+            return max_displacement(body, nodes);
+        }
+        let there = self.mapping.targets(future, s_last.min(future.length()));
+        max_displacement(&there.realized, nodes)
     }
 
     /// How far back the tip must be for the body to move from the `held`
