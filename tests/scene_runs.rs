@@ -392,6 +392,21 @@ fn route_change_ahead_near_the_end_tilted_retreats_in_time() {
     assert!(s.min_clearance.value >= 0.018, "{:?}", s.min_clearance);
 }
 
+/// Regression from `gtvp stress --seed 1234` (stress_polygons_1234_321): a
+/// plan followable by its joint sweep bends back within a link length, and
+/// a node's chord point leapt to a farther stretch as the tip deployed (the
+/// feed's target 278 mm in one step, a joint asked for 138 degrees and
+/// clamped, the links swung into the triangle: 0.0 mm, contacts). A
+/// deploying tip holds where its next step would clamp a joint the present
+/// targets do not: 32.4 mm and no clamped step.
+#[test]
+fn placement_leap_polygons_holds_before_the_leap() {
+    let s = run_scene("placement_leap_polygons");
+    assert_kept_the_distance_with_none_unavoidable(&s);
+    assert_eq!(s.clamped_steps, 0);
+    assert!(s.min_clearance.value >= 0.02, "{:?}", s.min_clearance);
+}
+
 /// Regression from `gtvp stress --seed 9001` (stress_stars_9001_12): a star
 /// closes on a body part-way, which turned back every 0.1 s between a plan
 /// and a retreat. Each reversal whipped the links further off their targets

@@ -58,7 +58,11 @@
 //! The tip moves no faster than the joints can follow: where a step would
 //! ask a joint (or the feed) more than `SPEED_SHARE` of its URDF velocity
 //! limit, it is shortened (to no less than `SLOWEST_SHARE`), in the run and
-//! in every forecast alike. That is
+//! in every forecast alike. In the run (the forecasts do not model it), a
+//! deploying tip does not take a step whose targets clamp a joint the
+//! present ones do not (where the path bends back within a link length, a
+//! chord point can leap to a farther stretch); it holds until a plan comes
+//! that it can follow. That is
 //! [`Adoption::Checked`], the default; [`Adoption::Always`] takes every
 //! feasible plan, as the paper's manipulator does, to show what a planner's
 //! paths do to the body.
@@ -1440,7 +1444,19 @@ impl Controller {
         } else {
             &self.targets
         };
-        let (s_tip, targets) = self.governed(&self.path, from, s_before, self.s_tip, dt);
+        let (mut s_tip, mut targets) = self.governed(&self.path, from, s_before, self.s_tip, dt);
+        // Where the path bends back within a link length, a chord point can
+        // leap to a farther stretch as the tip moves on: the targets one step
+        // on clamp a joint the present ones do not (seen: a 278 mm leap of the
+        // feed, 138 degrees asked of a joint, links swung into an obstacle).
+        // The tip does not deploy into that; it holds until a plan comes
+        // that it can follow. A retreat is never held, and the paper's
+        // protocol (adopt always) shows what its paths do, clamps and all.
+        let leaps = targets.clamped > 0 && from.clamped == 0;
+        if leaps && self.mode == Mode::Deploying && self.config.adoption == Adoption::Checked {
+            s_tip = s_before;
+            targets = from.clone();
+        }
         self.s_tip = s_tip;
         let mut q = commands(&targets);
         if let Some(blend) = &mut self.blend {
