@@ -344,6 +344,36 @@ fn text_under(rrd: &std::path::Path, prefix: &str) -> String {
 }
 
 #[test]
+fn a_hold_before_a_leap_is_on_the_timeline() {
+    // The deploying tip holds inside its mode (the lane stays "deploying")
+    // where its next step would clamp a joint: the event log says so, and
+    // the summary counts the steps.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let (rrd, summary) = (dir.join("leap.rrd"), dir.join("leap.json"));
+    gtvp(&[
+        "scene",
+        "placement_leap_polygons",
+        "--duration",
+        "30",
+        "--quiet",
+        "--save",
+        rrd.to_str().expect("utf-8"),
+        "--summary",
+        summary.to_str().expect("utf-8"),
+    ]);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).expect("summary")).expect("JSON");
+    let steps = v["leap_hold_steps"].as_u64().expect("leap_hold_steps");
+    assert!(steps > 0, "{v}");
+    let events = events(&rrd);
+    let entries = events.matches("deploying tip holds").count();
+    assert!(
+        (1..=steps as usize).contains(&entries),
+        "{entries} entries for {steps} steps"
+    );
+}
+
+#[test]
 fn an_interval_without_a_plan_is_on_the_timeline_once() {
     // The box parks on x_end from t = 5 s: one entry where the planner
     // starts refusing, naming the box, not one per refused replan.

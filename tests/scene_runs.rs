@@ -404,6 +404,8 @@ fn placement_leap_polygons_holds_before_the_leap() {
     let s = run_scene("placement_leap_polygons");
     assert_kept_the_distance_with_none_unavoidable(&s);
     assert_eq!(s.clamped_steps, 0);
+    // The holds are counted, though the mode stays deploying.
+    assert!(s.leap_hold_steps > 0, "{}", s.leap_hold_steps);
     assert!(s.min_clearance.value >= 0.02, "{:?}", s.min_clearance);
 }
 

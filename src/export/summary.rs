@@ -96,6 +96,7 @@ pub fn summary_json(summary: &RunSummary, scene: &Scene) -> Value {
     });
     // Beside the macro: one more key in it passes serde_json's recursion limit.
     value["rejected_by"] = Value::Object(rejected);
+    value["leap_hold_steps"] = json!(summary.leap_hold_steps);
     value["task"] = task_json(summary);
     value
 }
@@ -269,9 +270,10 @@ pub fn summary_table(summary: &RunSummary, scene: &Scene) -> String {
     line(
         "largest deflection asked",
         format!(
-            "{:.1} deg; clamped in {} steps",
+            "{:.1} deg; clamped in {} steps; held {} steps before a leap",
             summary.largest_deflection.to_degrees(),
-            summary.clamped_steps
+            summary.clamped_steps,
+            summary.leap_hold_steps
         ),
     );
     if let Some(t0) = summary.diverged_at {

@@ -124,6 +124,8 @@ pub struct Recorder {
     had_contacts: bool,
     /// The controller's mode at the last step, and the unavoidable events logged so far.
     mode: Option<Mode>,
+    /// The deploying tip held before a leap at the last step.
+    held_for_a_leap: bool,
     unavoidable_logged: usize,
     /// When the interval without a plan that is still going began (s).
     infeasible_since: Option<f64>,
@@ -178,6 +180,7 @@ impl Recorder {
             safety: scene.task.safety_distance * scene.units.from_si(),
             safety_line: Columns::default(),
             had_contacts: false,
+            held_for_a_leap: false,
             mode: None,
             unavoidable_logged: 0,
             infeasible_since: None,
@@ -344,8 +347,9 @@ impl Recorder {
     }
 
     /// The timeline's events: the controller's mode as a state lane, and a
-    /// log entry at each mode change, rejected plan (with why), interval
-    /// without a plan, contact and moment without a safe command.
+    /// log entry at each mode change, hold before a leap (inside the
+    /// deploying mode), rejected plan (with why), interval without a plan,
+    /// contact and moment without a safe command.
     fn log_events(&mut self, v: &StepView<'_>) -> rerun::RecordingStreamResult<()> {
         let mut entries: Vec<(&str, String)> = Vec::new();
         let mode = v.controller.mode();
@@ -358,6 +362,14 @@ impl Recorder {
             }
             self.mode = Some(mode);
         }
+        let held_for_a_leap = v.controller.held_for_a_leap();
+        if held_for_a_leap && !self.held_for_a_leap {
+            entries.push((
+                rerun::TextLogLevel::INFO,
+                "deploying tip holds: its next step would clamp a joint (the path bends back within a link length)".to_string(),
+            ));
+        }
+        self.held_for_a_leap = held_for_a_leap;
         if let Some(r) = v.replan
             && let Some(why) = r.rejection
             && r.plan.is_feasible()

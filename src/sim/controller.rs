@@ -487,6 +487,9 @@ pub struct Controller {
     on_plans_alone: bool,
     /// The verdict just given admitted the plan by `plans_stay_the_way_out`.
     followed_plans: bool,
+    /// At the last advance the deploying tip stayed where it was, its next
+    /// step clamping a joint (a placement leap): a hold inside the mode.
+    held_for_a_leap: bool,
     unavoidable: Vec<Unavoidable>,
     link_lengths_max: f64,
     body_length: f64,
@@ -736,6 +739,7 @@ impl Controller {
             safe_at: f64::NEG_INFINITY,
             on_plans_alone: false,
             followed_plans: false,
+            held_for_a_leap: false,
             unavoidable: Vec::new(),
             link_lengths_max: robot.max_link_length(),
             body_length: robot.body_length(),
@@ -773,6 +777,10 @@ impl Controller {
     /// Feasible plans that passed an obstacle near them on the other side
     /// than the plan before did: each forces a body lying on the old path
     /// to retract past that obstacle (follow-the-leader cannot cross it).
+    pub fn held_for_a_leap(&self) -> bool {
+        self.held_for_a_leap
+    }
+
     pub fn side_switches(&self) -> usize {
         self.side_switches
     }
@@ -1453,7 +1461,9 @@ impl Controller {
         // that it can follow. A retreat is never held, and the paper's
         // protocol (adopt always) shows what its paths do, clamps and all.
         let leaps = targets.clamped > 0 && from.clamped == 0;
-        if leaps && self.mode == Mode::Deploying && self.config.adoption == Adoption::Checked {
+        self.held_for_a_leap =
+            leaps && self.mode == Mode::Deploying && self.config.adoption == Adoption::Checked;
+        if self.held_for_a_leap {
             s_tip = s_before;
             targets = from.clone();
         }

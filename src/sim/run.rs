@@ -274,6 +274,10 @@ pub struct RunSummary {
     /// Largest joint deflection the paths asked for (rad), and steps with clamped targets.
     pub largest_deflection: f64,
     pub clamped_steps: usize,
+    /// Steps a deploying tip held where it was because its next step would
+    /// clamp a joint the present targets do not (the mode stays deploying:
+    /// it goes on as soon as a plan it can follow comes).
+    pub leap_hold_steps: usize,
     /// When the physics diverged (a link flung away or a joint far past its
     /// limit, which happens when a kinematic obstacle crushes the body): the
     /// run stops there.
@@ -673,6 +677,7 @@ impl<'a> SummaryBuilder<'a> {
             tip_at_end_fraction: None,
             largest_deflection: 0.0,
             clamped_steps: 0,
+            leap_hold_steps: 0,
             diverged_at: None,
             unavoidable: vec![],
             side_switches: 0,
@@ -750,6 +755,7 @@ impl<'a> SummaryBuilder<'a> {
         let targets = controller.targets();
         s.largest_deflection = s.largest_deflection.max(targets.largest_deflection);
         s.clamped_steps += usize::from(targets.clamped > 0);
+        s.leap_hold_steps += usize::from(controller.held_for_a_leap());
         let tip: Vec2 = m.link_axes.last().map(|a| a.1).unwrap_or_default();
         if let Some(target_tip) = targets.realized.last() {
             s.tip_error_max = s.tip_error_max.max((tip - target_tip).norm());
