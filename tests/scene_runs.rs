@@ -409,6 +409,35 @@ fn placement_leap_polygons_holds_before_the_leap() {
     assert!(s.min_clearance.value >= 0.02, "{:?}", s.min_clearance);
 }
 
+/// Open failure from `gtvp stress --seed 6006` (stress_stars_6006_112), not
+/// fixed: a body deploying on the plans ahead alone, its retreat along the
+/// held path forecast into the stars, follows fresh plans until one passes
+/// the circling star on the other side (a 479 mm move, refused); the
+/// retreat then comes to 3.2 mm at t = 59.92 s. The star blocks the line
+/// only from 59.0 s: before, the planner remembers no side for it and the
+/// repair passes it on either, which the plans ahead do not show. Ignored until the
+/// controller keeps the distance here: `cargo test --test scene_runs --
+/// --ignored switch_on_the_plans_alone` runs it.
+#[test]
+#[ignore = "open failure (seed 6006): 3.2 mm at t = 59.92 s"]
+fn switch_on_the_plans_alone_stars_keeps_the_distance() {
+    let s = run_scene("switch_on_the_plans_alone_stars");
+    assert_kept_the_distance(&s);
+}
+
+/// Open failure from `gtvp stress --seed 7007` (stress_stars_7007_222), not
+/// fixed: in the run's last 4 s a body deploys on the plans ahead alone
+/// while its retreat along the held path is forecast into a star; at
+/// 57.7 s a plan 26.9 mm from the star is refused (deploying on it for a
+/// period falls below the floor) and the retreat comes to 8.8 mm at
+/// t = 58.02 s. Ignored until the controller keeps the distance here.
+#[test]
+#[ignore = "open failure (seed 7007): 8.8 mm at t = 58.02 s"]
+fn closing_in_on_the_plans_alone_stars_keeps_the_distance() {
+    let s = run_scene("closing_in_on_the_plans_alone_stars");
+    assert_kept_the_distance(&s);
+}
+
 /// Regression from `gtvp stress --seed 9001` (stress_stars_9001_12): a star
 /// closes on a body part-way, which turned back every 0.1 s between a plan
 /// and a retreat. Each reversal whipped the links further off their targets
