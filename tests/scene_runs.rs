@@ -289,12 +289,17 @@ fn orbit_jump_circles_deforms_when_the_retreat_would_touch() {
 /// 20.6 mm) but above the bare safety distance, so the deformation was
 /// refused and the body retreated to 14.9 mm at t = 57.65 s. The
 /// deformation rule now judges the retreat against the same floor as
-/// every other command.
+/// every other command (25.9 mm, one deformation). Since a body short of
+/// x_end takes the plans ahead as its way out only once a full retreat
+/// would outlast the run, it goes back earlier and is not at that moment
+/// (26.3 mm, no deformation); the limit inside the buffer keeps its
+/// controller test
+/// (`inside_the_buffer_only_a_body_on_the_plans_alone_takes_large_deformations`).
 #[test]
-fn orbiting_octagon_near_the_end_deforms_when_the_retreat_is_inside_the_buffer() {
+fn orbiting_octagon_near_the_end_keeps_the_distance() {
     let s = run_scene("orbiting_octagon_near_the_end");
     assert_kept_the_distance_with_none_unavoidable(&s);
-    assert!(s.deformations >= 1, "{} deformations", s.deformations);
+    assert!(s.min_clearance.value >= 0.02, "{:?}", s.min_clearance);
     assert_eq!(s.clamped_steps, 0);
 }
 
@@ -409,33 +414,33 @@ fn placement_leap_polygons_holds_before_the_leap() {
     assert!(s.min_clearance.value >= 0.02, "{:?}", s.min_clearance);
 }
 
-/// Open failure from `gtvp stress --seed 6006` (stress_stars_6006_112), not
-/// fixed: a body deploying on the plans ahead alone, its retreat along the
+/// Regression from `gtvp stress --seed 6006` (stress_stars_6006_112): a
+/// body deploying on the plans ahead alone, its retreat along the
 /// held path forecast into the stars, follows fresh plans until one passes
 /// the circling star on the other side (a 479 mm move, refused); the
 /// retreat then comes to 3.2 mm at t = 59.92 s. The star blocks the line
 /// only from 59.0 s: before, the planner remembers no side for it and the
-/// repair passes it on either, which the plans ahead do not show. Ignored until the
-/// controller keeps the distance here: `cargo test --test scene_runs --
-/// --ignored switch_on_the_plans_alone` runs it.
+/// repair passes it on either, which the plans ahead do not show. A body
+/// short of x_end takes the plans ahead as its way out only once a full
+/// retreat would outlast the run: 28.1 mm.
 #[test]
-#[ignore = "open failure (seed 6006): 3.2 mm at t = 59.92 s"]
 fn switch_on_the_plans_alone_stars_keeps_the_distance() {
     let s = run_scene("switch_on_the_plans_alone_stars");
-    assert_kept_the_distance(&s);
+    assert_kept_the_distance_with_none_unavoidable(&s);
+    assert!(s.min_clearance.value >= 0.025, "{:?}", s.min_clearance);
 }
 
-/// Open failure from `gtvp stress --seed 7007` (stress_stars_7007_222), not
-/// fixed: in the run's last 4 s a body deploys on the plans ahead alone
+/// Regression from `gtvp stress --seed 7007` (stress_stars_7007_222): in
+/// the run's last 4 s a body deploys on the plans ahead alone
 /// while its retreat along the held path is forecast into a star; at
 /// 57.7 s a plan 26.9 mm from the star is refused (deploying on it for a
 /// period falls below the floor) and the retreat comes to 8.8 mm at
-/// t = 58.02 s. Ignored until the controller keeps the distance here.
+/// t = 58.02 s. With the narrower window of the test above: 23.7 mm.
 #[test]
-#[ignore = "open failure (seed 7007): 8.8 mm at t = 58.02 s"]
 fn closing_in_on_the_plans_alone_stars_keeps_the_distance() {
     let s = run_scene("closing_in_on_the_plans_alone_stars");
-    assert_kept_the_distance(&s);
+    assert_kept_the_distance_with_none_unavoidable(&s);
+    assert!(s.min_clearance.value >= 0.02, "{:?}", s.min_clearance);
 }
 
 /// Regression from `gtvp stress --seed 9001` (stress_stars_9001_12): a star

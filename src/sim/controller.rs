@@ -1689,7 +1689,20 @@ impl Controller {
         // that deployed again on plans ahead alone met a switch they had not
         // shown yet, with no retreat left that kept the distance
         // (retreat_turned_back_near_the_end_stars: 8.8 mm at t = 56.75 s).
-        outlook.replanning_keeps_clear = left <= needed && self.mode != Mode::Retreating;
+        // A body short of x_end goes deeper at every tick it deploys on
+        // them, and the way back grows: it takes them only once a full
+        // retreat would not end before the run does, not [`LOOK_FURTHER`]
+        // earlier. From 6.2 and 3.9 s before the end, deploying bodies went
+        // on until their retreats were forecast into stars, then met a side
+        // switch and a plan too close that the plans ahead had not shown
+        // (switch_on_the_plans_alone_stars: 3.2 mm at t = 59.92 s;
+        // closing_in_on_the_plans_alone_stars: 8.8 mm at t = 58.02 s).
+        let window = if self.at_end() {
+            needed
+        } else {
+            needed - LOOK_FURTHER
+        };
+        outlook.replanning_keeps_clear = left <= window && self.mode != Mode::Retreating;
         let instants = if outlook.replanning_keeps_clear {
             instants_to_the_end(self.now, horizon)
         } else {
