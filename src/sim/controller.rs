@@ -774,13 +774,15 @@ impl Controller {
         self.mode
     }
 
-    /// Feasible plans that passed an obstacle near them on the other side
-    /// than the plan before did: each forces a body lying on the old path
-    /// to retract past that obstacle (follow-the-leader cannot cross it).
+    /// At the last advance the deploying tip held where it was, its next
+    /// step clamping a joint (a placement leap); the mode stays deploying.
     pub fn held_for_a_leap(&self) -> bool {
         self.held_for_a_leap
     }
 
+    /// Feasible plans that passed an obstacle near them on the other side
+    /// than the plan before did: each forces a body lying on the old path
+    /// to retract past that obstacle (follow-the-leader cannot cross it).
     pub fn side_switches(&self) -> usize {
         self.side_switches
     }
